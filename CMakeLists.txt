@@ -1,0 +1,44 @@
+cmake_minimum_required(VERSION 3.25)
+project(ctxmap VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  # Simulation, SLAM and rendering are unusable in Debug; RelWithDebInfo keeps stack traces.
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "" FORCE)
+endif()
+
+option(CTXMAP_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(CTXMAP_BUILD_BENCH "Build the Google Benchmark programs" ON)
+
+find_package(Threads REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(TBB REQUIRED)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+
+include(cmake/ctxmap_module.cmake)
+
+# Modules in dependency order; each is a static library ctxmap_<name> built from src/ctxmap/<name>/.
+ctxmap_module(core DEPS Eigen3::Eigen yaml-cpp fmt::fmt Threads::Threads)
+ctxmap_module(io DEPS ctxmap_core ${OpenCV_LIBS} nlohmann_json::nlohmann_json)
+ctxmap_module(sim DEPS ctxmap_core ctxmap_io ${OpenCV_LIBS} TBB::tbb)
+ctxmap_module(viz DEPS ctxmap_core ctxmap_io ctxmap_sim ${OpenCV_LIBS})
+ctxmap_module(pipeline DEPS ctxmap_core ctxmap_io ctxmap_sim ctxmap_viz)
+
+add_subdirectory(apps)
+
+if(CTXMAP_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(CTXMAP_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

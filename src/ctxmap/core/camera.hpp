@@ -1,0 +1,43 @@
+#pragma once
+// Pinhole camera with radial-tangential (Brown-Conrady, OpenCV "plumb_bob") distortion.
+// Points are in the optical frame: z forward, x right, y down. Pixel (u, v) = (column, row) with
+// integer coordinates at pixel centres, as OpenCV; the pixel holding (u, v) is (round(u), round(v)).
+
+#include <optional>
+
+#include "ctxmap/core/geometry.hpp"
+
+namespace ctxmap::core {
+
+struct Distortion {
+  double k1 = 0.0, k2 = 0.0, p1 = 0.0, p2 = 0.0, k3 = 0.0;
+  bool is_zero() const { return k1 == 0 && k2 == 0 && p1 == 0 && p2 == 0 && k3 == 0; }
+  bool operator==(const Distortion&) const = default;
+};
+
+struct CameraModel {
+  int width = 640;
+  int height = 480;
+  double fx = 0.0, fy = 0.0, cx = 0.0, cy = 0.0;
+  Distortion distortion;
+
+  // A distortion-free camera of the given size and horizontal field of view, principal point centred.
+  static CameraModel from_fov(int width, int height, double horizontal_fov_rad);
+
+  // Normalized (x/z, y/z) -> distorted normalized coordinates.
+  Vec2 distort(const Vec2& xn) const;
+  // Inverse of distort by fixed-point iteration; exact to ~1e-12 for realistic lenses.
+  Vec2 undistort(const Vec2& xd) const;
+
+  // Optical-frame point -> pixel. Empty when the point is not in front of the camera (z <= min_depth).
+  std::optional<Vec2> project(const Vec3& p_optical, double min_depth = 1e-6) const;
+  // Pixel -> unit ray direction in the optical frame (undistorted).
+  Vec3 pixel_ray(double u, double v) const;
+  bool contains(const Vec2& pixel) const;  // the rounded pixel lies inside the image
+  bool operator==(const CameraModel&) const = default;
+};
+
+// Optical frame expressed in the camera body frame (x forward, y left, z up), as ROS does.
+Iso3 body_from_optical();
+
+}  // namespace ctxmap::core

@@ -1,0 +1,16 @@
+#pragma once
+// The movability ontology of the contextual semantic map.
+
+#include <optional>
+#include <string>
+#include <string_view>
+
+namespace ctxmap::core {
+
+enum class Movability { kUnknown = 0, kImmovable = 1, kMovable = 2, kMobile = 3 };
+
+std::string_view to_string(Movability m);
+// Accepts the canonical names in any case; nullopt otherwise.
+std::optional<Movability> parse_movability(std::string_view text);
+
+}  // namespace ctxmap::core

@@ -1,0 +1,1 @@
+#include "ctxmap/io/recording.hpp"

@@ -1,0 +1,1 @@
+#include "ctxmap/io/scan_file.hpp"

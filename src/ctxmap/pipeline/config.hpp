@@ -1,0 +1,25 @@
+#pragma once
+// The one YAML configuration of the whole pipeline: a section per module, each mirroring that
+// module's config struct. `ctxmap config defaults` prints it with every default and its meaning.
+
+#include <string>
+
+#include "ctxmap/core/config_fields.hpp"
+#include "ctxmap/sim/recorder_config.hpp"
+
+namespace ctxmap::pipeline {
+
+struct PipelineConfig {
+  sim::RecorderConfig simulate;
+};
+
+template <class V>
+void visit_fields(V& v, PipelineConfig& c) {
+  v.section("simulate", c.simulate, "the built-in recorder (ctxmap simulate)");
+}
+
+// Reads a config file; keys not given keep their defaults, unknown keys are an error.
+PipelineConfig load_config(const std::string& path);
+std::string config_defaults_yaml();
+
+}  // namespace ctxmap::pipeline

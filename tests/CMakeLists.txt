@@ -1,0 +1,26 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One test program per module, mirroring src/ctxmap/<module>/.
+set(CTXMAP_SHARED_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH
+    "Real reference data (tests that need it skip when it is absent)")
+
+function(ctxmap_test_module name)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cpp)
+  if(NOT sources)
+    return()
+  endif()
+  add_executable(test_${name} ${sources})
+  target_link_libraries(test_${name} PRIVATE ctxmap_pipeline GTest::gtest_main)
+  target_include_directories(test_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(test_${name} PRIVATE
+    CTXMAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    CTXMAP_SHARED_DATA_DIR="${CTXMAP_SHARED_DATA_DIR}"
+    CTXMAP_BINARY="$<TARGET_FILE:ctxmap>")
+  add_dependencies(test_${name} ctxmap)
+  gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+foreach(module core io sim viz pipeline apps)
+  ctxmap_test_module(${module})
+endforeach()
