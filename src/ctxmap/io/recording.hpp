@@ -121,8 +121,11 @@ class RecordingWriter {
   RecordingWriter& operator=(const RecordingWriter&) = delete;
 
   void write_frame(int index, const FrameData& frame);
+  // Without ground truth enabled, set_objects and write_gt_file are no-ops (as FrameData's ground
+  // truth). Objects are validated (ids 1..65535, unique, carriers exist) here.
   void set_objects(std::vector<GtObject> objects);
-  // Extra file under gt/ (e.g. the scene the recording was simulated from).
+  // Extra file under gt/ (e.g. the scene the recording was simulated from). name is relative to
+  // gt/ (subdirectories allowed) and may not be poses.csv, objects.yaml, masks/ or beams/.
   void write_gt_file(const std::string& name, const std::string& content);
   // Writes recording.yaml, frames.csv, gt/poses.csv, gt/objects.yaml and renames into place.
   void commit();

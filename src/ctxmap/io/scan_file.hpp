@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace ctxmap::io {
@@ -21,5 +22,15 @@ std::size_t read_scan_size(const std::filesystem::path& path);
 
 void write_beam_ids(const std::filesystem::path& path, const std::vector<std::uint16_t>& ids);
 std::vector<std::uint16_t> read_beam_ids(const std::filesystem::path& path);
+// Beam count from the header of a .beams file, checked against the file size.
+std::size_t read_beam_count(const std::filesystem::path& path);
+
+// The in-memory forms behind the functions above; `name` is the file named in errors.
+std::string encode_scan_binary(const std::vector<float>& ranges);
+std::string encode_scan_csv(const std::vector<float>& ranges);
+std::vector<float> decode_scan_binary(std::string_view bytes, const std::string& name);
+std::vector<float> decode_scan_csv(std::string_view text, const std::string& name);
+std::string encode_beam_ids(const std::vector<std::uint16_t>& ids);
+std::vector<std::uint16_t> decode_beam_ids(std::string_view bytes, const std::string& name);
 
 }  // namespace ctxmap::io
