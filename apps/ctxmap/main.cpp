@@ -1,16 +1,18 @@
-#include <CLI/CLI.hpp>
 #include <iostream>
 
+#include "commands.hpp"
 #include "ctxmap/core/error.hpp"
-#include "ctxmap/pipeline/config.hpp"
 
 int main(int argc, char** argv) {
-  CLI::App app{"ctxmap: contextual semantic maps from laser, camera and odometry recordings"};
+  CLI::App app{
+      "ctxmap: contextual semantic maps (class, instance, movability per map point) from laser,\n"
+      "camera and odometry recordings of intralogistics robots."};
+  app.set_version_flag("--version", CTXMAP_VERSION);
   app.require_subcommand(1);
-  auto* config = app.add_subcommand("config", "Inspect the pipeline configuration");
-  config->require_subcommand(1);
-  config->add_subcommand("defaults", "Print every parameter with its default and meaning")
-      ->callback([] { std::cout << ctxmap::pipeline::config_defaults_yaml(); });
+  ctxmap::app::register_simulate(app);
+  ctxmap::app::register_check(app);
+  ctxmap::app::register_overview(app);
+  ctxmap::app::register_config(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

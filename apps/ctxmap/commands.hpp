@@ -1,0 +1,13 @@
+#pragma once
+// Each subcommand registers itself on the root app; main() only wires them and reports errors.
+
+#include <CLI/CLI.hpp>
+
+namespace ctxmap::app {
+
+void register_config(CLI::App& app);
+void register_simulate(CLI::App& app);
+void register_check(CLI::App& app);
+void register_overview(CLI::App& app);
+
+}  // namespace ctxmap::app

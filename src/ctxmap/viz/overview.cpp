@@ -1,0 +1,120 @@
+#include "ctxmap/viz/overview.hpp"
+
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+#include "ctxmap/viz/colors.hpp"
+
+namespace ctxmap::viz {
+
+using core::Vec2;
+
+cv::Mat render_overview(const io::Recording& rec, const OverviewOptions& opt) {
+  const auto& gt = rec.ground_truth();
+  const bool truth = gt && !gt->poses.empty();
+  std::vector<core::Pose2> poses;
+  for (std::size_t i = 0; i < rec.frames().size(); ++i)
+    poses.push_back(truth ? gt->poses[i] : rec.frames()[i].odom);
+
+  // Laser points in the world first: they define the extent of the picture.
+  std::vector<Vec2> points;
+  const auto& calib = rec.calibration();
+  for (std::size_t f = 0; f < rec.frames().size(); f += std::max(1, opt.scan_stride)) {
+    for (std::size_t l = 0; l < calib.lasers.size(); ++l) {
+      const core::Scan scan = rec.load_scan(f, l);
+      const core::Iso3 world_from_laser = poses[f].to_iso3() * calib.lasers[l].extrinsics.to_iso3();
+      for (const auto& p : core::scan_points_laser(calib.lasers[l], scan.ranges)) {
+        const core::Vec3 w = world_from_laser * p;
+        points.emplace_back(w.x(), w.y());
+      }
+    }
+  }
+  Vec2 lo(1e300, 1e300), hi(-1e300, -1e300);
+  auto extend = [&](const Vec2& p) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  };
+  for (const auto& p : points) extend(p);
+  for (const auto& p : poses) extend(p.translation());
+  if (gt)
+    for (const auto& o : gt->objects)
+      for (const auto& p : o.footprint) extend(p);
+  if (lo.x() > hi.x()) lo = hi = Vec2::Zero();
+  lo -= Vec2::Constant(opt.margin_m);
+  hi += Vec2::Constant(opt.margin_m);
+  const double s = opt.pixels_per_metre;
+  const int width = static_cast<int>(std::ceil((hi.x() - lo.x()) * s));
+  const int height = static_cast<int>(std::ceil((hi.y() - lo.y()) * s));
+  cv::Mat img(height, width, CV_8UC3, cv::Scalar(255, 255, 255));
+  // Image rows grow downwards while y grows to the left of x: flip y so the map reads like a plan.
+  auto px = [&](const Vec2& p) {
+    return cv::Point(static_cast<int>(std::lround((p.x() - lo.x()) * s)),
+                     static_cast<int>(std::lround((hi.y() - p.y()) * s)));
+  };
+  auto pxf = [&](const Vec2& p) {
+    return cv::Point2f(static_cast<float>((p.x() - lo.x()) * s), static_cast<float>((hi.y() - p.y()) * s));
+  };
+
+  // A 1 m grid helps read distances.
+  for (double x = std::ceil(lo.x()); x <= hi.x(); x += 1.0)
+    cv::line(img, px({x, lo.y()}), px({x, hi.y()}), cv::Scalar(238, 238, 238), 1);
+  for (double y = std::ceil(lo.y()); y <= hi.y(); y += 1.0)
+    cv::line(img, px({lo.x(), y}), px({hi.x(), y}), cv::Scalar(238, 238, 238), 1);
+
+  if (gt) {
+    for (const auto& o : gt->objects) {
+      std::vector<cv::Point> poly;
+      for (const auto& p : o.footprint) poly.push_back(px(p));
+      if (poly.size() < 3) continue;
+      cv::Mat layer = img.clone();
+      cv::fillConvexPoly(layer, poly, movability_color(o.movability), cv::LINE_AA);
+      cv::addWeighted(layer, 0.35, img, 0.65, 0, img);
+      cv::polylines(img, poly, true, movability_color(o.movability), 2, cv::LINE_AA);
+    }
+  }
+  for (const auto& p : points) cv::circle(img, pxf(p), 1, cv::Scalar(40, 40, 40), cv::FILLED);
+
+  std::vector<cv::Point> path;
+  for (const auto& p : poses) path.push_back(px(p.translation()));
+  cv::polylines(img, path, false, cv::Scalar(60, 160, 60), 2, cv::LINE_AA);
+  for (std::size_t i = 0; i < rec.frames().size(); ++i) {
+    if (rec.frames()[i].image.empty()) continue;
+    const core::Pose2& p = poses[i];
+    const Vec2 tip = p.apply({0.35, 0.0});
+    cv::arrowedLine(img, px(p.translation()), px(tip), cv::Scalar(0, 110, 0), 1, cv::LINE_AA, 0, 0.4);
+  }
+
+  if (gt) {
+    for (const auto& o : gt->objects) {
+      const Vec2 c(o.box_center.x(), o.box_center.y());
+      const std::string text = o.class_name + " #" + std::to_string(o.id);
+      int base = 0;
+      const double scale = 0.45;
+      const cv::Size ts = cv::getTextSize(text, cv::FONT_HERSHEY_SIMPLEX, scale, 1, &base);
+      cv::Point at = px(c) + cv::Point(-ts.width / 2, ts.height / 2);
+      // Carried objects share their carrier's position: shift their label below it.
+      if (o.carrier_id != 0) at.y += ts.height + 6;
+      cv::rectangle(img, at + cv::Point(-2, base), at + cv::Point(ts.width + 2, -ts.height - 2),
+                    cv::Scalar(255, 255, 255), cv::FILLED);
+      cv::putText(img, text, at, cv::FONT_HERSHEY_SIMPLEX, scale, cv::Scalar(20, 20, 20), 1, cv::LINE_AA);
+    }
+  }
+  // Legend.
+  const std::pair<const char*, core::Movability> legend[] = {
+      {"immovable", core::Movability::kImmovable},
+      {"movable", core::Movability::kMovable},
+      {"mobile", core::Movability::kMobile}};
+  int y = 22;
+  for (const auto& [name, m] : legend) {
+    cv::rectangle(img, cv::Rect(10, y - 12, 14, 14), movability_color(m), cv::FILLED);
+    cv::putText(img, name, cv::Point(30, y), cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(20, 20, 20), 1, cv::LINE_AA);
+    y += 20;
+  }
+  cv::putText(img, truth ? "poses: ground truth" : "poses: odometry", cv::Point(10, y + 4),
+              cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(60, 60, 60), 1, cv::LINE_AA);
+  return img;
+}
+
+}  // namespace ctxmap::viz
