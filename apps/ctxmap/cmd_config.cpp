@@ -2,6 +2,7 @@
 
 #include "commands.hpp"
 #include "ctxmap/pipeline/config.hpp"
+#include "ctxmap/sim/scene.hpp"
 
 namespace ctxmap::app {
 
@@ -10,6 +11,11 @@ void register_config(CLI::App& app) {
   config->require_subcommand(1);
   config->add_subcommand("defaults", "Print every parameter with its default and meaning")
       ->callback([] { std::cout << pipeline::config_defaults_yaml(); });
+  config->add_subcommand("scene", "Print every scene-file field with its default and meaning")
+      ->callback([] {
+        std::cout << "# ctxmap scene file (docs/scenes.md): every field with its default.\n"
+                  << core::describe_defaults(sim::Scene{});
+      });
   auto* check = config->add_subcommand("check", "Validate a configuration file (unknown keys fail)");
   auto file = std::make_shared<std::string>();
   check->add_option("file", *file, "YAML configuration")->required();

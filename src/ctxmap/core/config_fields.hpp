@@ -174,9 +174,22 @@ class DefaultsPrinter {
   void section(std::string_view key, T& value, std::string_view doc) {
     emit(key, value, doc);
   }
+  // Lists print their default entries, or when empty the fields one entry takes, so the output
+  // documents list items too.
   template <class T>
-  void list(std::string_view key, std::vector<T>& /*value*/, std::string_view doc) {
-    line(std::string(key) + ": []", doc);
+  void list(std::string_view key, std::vector<T>& value, std::string_view doc) {
+    if constexpr (Visitable<T>) {
+      line(std::string(key) + ":", std::string(doc) + (value.empty() ? " (default: none)" : ""));
+      std::vector<T> entries = value.empty() ? std::vector<T>(1) : value;
+      for (std::size_t i = 0; i < entries.size(); ++i) {
+        line("  -", value.empty() ? "each entry:" : "");
+        DefaultsPrinter sub(indent_ + 4);
+        visit_fields(sub, entries[i]);
+        out_ << sub.str();
+      }
+    } else {
+      emit(key, value, doc);
+    }
   }
   std::string str() const { return out_.str(); }
 
@@ -198,7 +211,12 @@ class DefaultsPrinter {
   static std::string scalar_text(const T& value) {
     YAML::Emitter e;
     e.SetDoublePrecision(10);
-    e << YAML::Flow << value;
+    if constexpr (detail::is_array<T>::value) {
+      // yaml-cpp's emitter knows std::vector but not std::array.
+      e << YAML::Flow << std::vector<typename T::value_type>(value.begin(), value.end());
+    } else {
+      e << YAML::Flow << value;
+    }
     return e.c_str();
   }
 

@@ -1,6 +1,7 @@
 #include "ctxmap/sim/prefabs.hpp"
 
 #include <cmath>
+#include <algorithm>
 #include <functional>
 #include <map>
 #include <numbers>
@@ -85,7 +86,7 @@ void euro_pallet(Builder& b) {
   for (double x : {-0.525, 0.0, 0.525}) b.block(x, 0, 0.1, 0.145, 0.8, 0.022, w, "wood");
   for (double y : {-0.3275, -0.17, 0.0, 0.17, 0.3275})
     b.block(0, y, 0.122, 1.2, y == 0.0 ? 0.145 : 0.1, 0.022, w, "wood");
-  b.model.load_point = {0, 0, 0.144};
+  b.model.load_point = core::Vec3(0, 0, 0.144);
 }
 
 void pallet_jack(Builder& b) {
@@ -102,7 +103,7 @@ void pallet_jack(Builder& b) {
   auto& handle = b.cylinder(-0.88, 0, 0.82, 0.025, 0.75, 'z', body, "metal");
   handle.pose.pitch = -0.25;
   b.cylinder(-0.98, 0, 1.2, 0.025, 0.32, 'y', kBlack);
-  b.model.load_point = {0.0, 0, 0.09};
+  b.model.load_point = core::Vec3(0, 0, 0.09);
 }
 
 void forklift(Builder& b) {
@@ -123,7 +124,7 @@ void forklift(Builder& b) {
   b.block(0.68, 0, 0.35, 0.05, 0.74, 0.12, kDark, "metal");
   b.block(0.68, 0, 1.1, 0.05, 0.74, 0.12, kDark, "metal");
   for (double y : {-0.25, 0.25}) b.block(1.2, y, 0.03, 1.0, 0.12, 0.04, kSteel, "metal");
-  b.model.load_point = {1.2, 0, 0.07};
+  b.model.load_point = core::Vec3(1.2, 0, 0.07);
 }
 
 void shelf(Builder& b) {
@@ -197,6 +198,7 @@ void transfer_station(Builder& b) {
   for (double y : {-0.5, 0.5}) b.block(-0.63, y, 0.62, 0.04, 0.04, 0.9, kDark, "metal");
   b.block(-0.63, 0, 1.05, 0.03, 1.3, 0.42, Rgb{250, 250, 245});
   b.label_on_last("+x");
+  b.model.load_point = core::Vec3(0, 0, 0.695);
 }
 
 void conveyor(Builder& b) {
@@ -210,6 +212,7 @@ void conveyor(Builder& b) {
   }
   for (double x = -1.45; x <= 1.46; x += 0.1) b.cylinder(x, 0, 0.76, 0.03, 0.72, 'y', kSteel, "metal");
   b.block(1.1, 0.48, 0.4, 0.3, 0.16, 0.2, Rgb{40, 90, 160}, "metal");
+  b.model.load_point = core::Vec3(0, 0, 0.79);
 }
 
 void tool_cabinet(Builder& b) {
@@ -236,6 +239,7 @@ void amr(Builder& b) {
   b.cylinder(0.38, 0.23, 0.35, 0.04, 0.06, 'z', kBlack);
   for (double x : {-0.3, 0.3})
     for (double y : {-0.27, 0.27}) b.cylinder(x, y, 0.04, 0.04, 0.05, 'y', kRubber);
+  b.model.load_point = core::Vec3(0, 0, 0.33);
 }
 
 void person(Builder& b) {
@@ -298,6 +302,16 @@ PrefabModel build_prefab(const std::string& name, const std::array<double, 3>& s
   Builder b(custom ? color : it->second.color);
   it->second.build(b);
   PrefabModel model = std::move(b.model);
+  if (!model.load_point) {
+    // Without a dedicated load surface, loads stand on top of the model's bounding box.
+    double top = 0;
+    for (const auto& p : model.parts) {
+      const bool lying = p.shape != "box" && (p.pose.roll != 0 || p.pose.pitch != 0);
+      const double half_height = p.shape == "sphere" || lying ? 0.5 * p.size[0] : 0.5 * p.size[2];
+      top = std::max(top, p.pose.z + half_height);
+    }
+    model.load_point = core::Vec3(0, 0, top);
+  }
   // Scaling by the object's axes keeps rotated parts (handles, posts) attached only when the scale
   // is uniform; non-uniform scales are meant for boxy models (boxes, racks, stations).
   for (auto& p : model.parts) {
@@ -314,8 +328,8 @@ PrefabModel build_prefab(const std::string& name, const std::array<double, 3>& s
       p.radius *= s;
     }
   }
-  model.load_point = {model.load_point.x() * scale[0], model.load_point.y() * scale[1],
-                      model.load_point.z() * scale[2]};
+  model.load_point = core::Vec3(model.load_point->x() * scale[0], model.load_point->y() * scale[1],
+                                model.load_point->z() * scale[2]);
   return model;
 }
 

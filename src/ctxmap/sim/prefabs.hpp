@@ -2,6 +2,7 @@
 // Built-in object models for intralogistics halls, built from the same primitives a scene file can
 // use. The object frame has its origin on the floor at the footprint centre, x forward, z up.
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -11,7 +12,8 @@ namespace ctxmap::sim {
 
 struct PrefabModel {
   std::vector<PartSpec> parts;
-  core::Vec3 load_point = core::Vec3::Zero();  // where an object carried on it stands
+  // Where an object carried on it stands; build_prefab always fills it in.
+  std::optional<core::Vec3> load_point;
   int label_part = -1;                         // part that gets the object's labels
   std::string label_face = "+x";
 };

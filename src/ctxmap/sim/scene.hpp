@@ -165,7 +165,7 @@ Scene parse_scene(const std::string& yaml_text, const std::string& path);
 
 template <class V>
 void visit_fields(V& v, LabelSpec& s) {
-  v.required("text", s.text, "text printed on the plate");
+  v.required("text", s.text, "text printed on the plate; '|' starts a new line");
   v.choice("face", s.face, {"+x", "-x", "+y", "-y", "+z"}, "face of the part carrying it");
   v.field("width", s.width, "plate width [m]");
   v.field("height", s.height, "plate height [m]");

@@ -167,11 +167,15 @@ std::vector<Vec3> outline_points(const Primitive& p) {
   if (p.shape == Shape::kBox) {
     for (const Vec3& c : p.corners()) local.push_back(p.local_from_world * c);
   } else {
-    const double h = p.shape == Shape::kSphere ? 0.0 : p.half_size.z();
+    const double h = p.half_size.z();
+    const bool sphere = p.shape == Shape::kSphere;
     for (int i = 0; i < 24; ++i) {
       const double a = 2 * kPi * i / 24;
-      for (double z : {-h, h}) local.emplace_back(p.radius * std::cos(a), p.radius * std::sin(a), z);
+      for (double z : {-h, h})
+        local.emplace_back(p.radius * std::cos(a), p.radius * std::sin(a), sphere ? 0.0 : z);
     }
+    if (sphere)
+      for (double z : {-h, h}) local.emplace_back(0, 0, z);
   }
   std::vector<Vec3> world;
   for (const auto& l : local) world.push_back(p.world_from_local * l);
@@ -222,10 +226,10 @@ World::World(const Scene& scene) : hall_(scene.hall) {
       // A hand-built object carries things on top of its parts' bounding box.
       double top = 0;
       for (const auto& p : o.parts) top = std::max(top, p.pose.z + 0.5 * p.size[2]);
-      model.load_point = {0, 0, top};
+      model.load_point = Vec3(0, 0, top);
       if (!o.labels.empty() && !model.parts.empty()) model.label_part = 0;
     }
-    load_points[o.name] = model.load_point;
+    load_points[o.name] = model.load_point.value_or(Vec3::Zero());
     add_object(o, world_from_object, model.parts, model.label_part, model.label_face, o.labels);
     objects_.back().carrier_id = o.on.empty() ? 0 : by_name.at(o.on)->id;
     return world_from_object;
