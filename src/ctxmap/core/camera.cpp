@@ -52,7 +52,8 @@ Vec3 CameraModel::pixel_ray(double u, double v) const {
 }
 
 bool CameraModel::contains(const Vec2& px) const {
-  const double u = std::round(px.x()), v = std::round(px.y());
+  // Pixel u covers [u - 0.5, u + 0.5): std::round would send -0.5 to pixel -1.
+  const double u = std::floor(px.x() + 0.5), v = std::floor(px.y() + 0.5);
   return u >= 0 && v >= 0 && u < width && v < height;
 }
 

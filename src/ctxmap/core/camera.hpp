@@ -1,7 +1,8 @@
 #pragma once
 // Pinhole camera with radial-tangential (Brown-Conrady, OpenCV "plumb_bob") distortion.
 // Points are in the optical frame: z forward, x right, y down. Pixel (u, v) = (column, row) with
-// integer coordinates at pixel centres, as OpenCV; the pixel holding (u, v) is (round(u), round(v)).
+// integer coordinates at pixel centres, as OpenCV; pixel (i, j) covers [i - 0.5, i + 0.5) x
+// [j - 0.5, j + 0.5), so the pixel holding (u, v) is (floor(u + 0.5), floor(v + 0.5)).
 
 #include <optional>
 

@@ -66,10 +66,14 @@ XyzRpy XyzRpy::from_iso3(const Iso3& t) {
   out.x = t.translation().x();
   out.y = t.translation().y();
   out.z = t.translation().z();
-  // ZYX Euler decomposition; pitch is clamped so that near-gimbal-lock input stays finite.
-  out.pitch = std::asin(std::clamp(-r(2, 0), -1.0, 1.0));
-  out.roll = std::atan2(r(2, 1), r(2, 2));
-  out.yaw = std::atan2(r(1, 0), r(0, 0));
+  // ZYX Euler decomposition. atan2 keeps pitch accurate near +-90 deg, where asin loses half the
+  // digits. There roll and yaw turn about nearly the same axis and r(2,1), r(2,2) are mostly
+  // rounding noise (at exact gimbal lock only, roll is set to 0): yaw is taken from what is left
+  // after removing roll and pitch, so that the three angles always reproduce the rotation.
+  out.pitch = std::atan2(-r(2, 0), std::hypot(r(0, 0), r(1, 0)));
+  out.roll = std::hypot(r(2, 1), r(2, 2)) < 1e-12 ? 0.0 : std::atan2(r(2, 1), r(2, 2));
+  const Eigen::Matrix3d rz = r * rotation_rpy(out.roll, out.pitch, 0.0).transpose();
+  out.yaw = std::atan2(rz(1, 0), rz(0, 0));
   return out;
 }
 
