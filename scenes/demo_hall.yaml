@@ -9,11 +9,15 @@ hall:
   size_x: 20.0
   size_y: 15.0
   height: 5.0
-  markings:  # painted lanes around the driving loop
-    - {from: [3.6, 4.6], to: [15.4, 4.6]}
-    - {from: [15.4, 4.6], to: [15.4, 11.4]}
-    - {from: [15.4, 11.4], to: [3.6, 11.4]}
-    - {from: [3.6, 11.4], to: [3.6, 4.6]}
+  markings:  # painted lanes either side of the driving loop
+    - {from: [2.5, 3.5], to: [16.5, 3.5]}
+    - {from: [16.5, 3.5], to: [16.5, 12.1]}
+    - {from: [16.5, 12.1], to: [2.5, 12.1]}
+    - {from: [2.5, 12.1], to: [2.5, 3.5]}
+    - {from: [4.3, 5.3], to: [14.7, 5.3]}
+    - {from: [14.7, 5.3], to: [14.7, 10.3]}
+    - {from: [14.7, 10.3], to: [4.3, 10.3]}
+    - {from: [4.3, 10.3], to: [4.3, 5.3]}
 
 objects:
   # Fixed infrastructure
@@ -39,10 +43,10 @@ objects:
   - {id: 6, name: barrier_west, class: barrier, movability: immovable, prefab: barrier, aliases: [safety barrier, guard rail, railing], pose: {x: 1.6, y: 6.4}}
   - {id: 7, name: barrier_south, class: barrier, movability: immovable, prefab: barrier, aliases: [safety barrier, guard rail, railing], pose: {x: 6.6, y: 2.2, yaw: 1.5707963}}
   # Transportable goods
-  - {id: 8, name: pallet_floor_a, class: pallet, movability: movable, prefab: euro_pallet, aliases: [euro pallet, wooden pallet], pose: {x: 13.4, y: 3.1, yaw: 0.2}}
+  - {id: 8, name: pallet_floor_a, class: pallet, movability: movable, prefab: euro_pallet, aliases: [euro pallet, wooden pallet], pose: {x: 13.4, y: 2.7, yaw: 0.2}}
   - {id: 9, name: pallet_floor_b, class: pallet, movability: movable, prefab: euro_pallet, aliases: [euro pallet, wooden pallet], pose: {x: 17.0, y: 5.4, yaw: 1.5707963}}
-  - {id: 10, name: box_a, class: box, movability: movable, prefab: box, aliases: [cardboard box, carton, package], pose: {x: 8.6, y: 3.5, yaw: 0.1}}
-  - {id: 11, name: box_b, class: box, movability: movable, prefab: box, scale: [1.2, 1.2, 1.0], aliases: [cardboard box, carton, package], pose: {x: 9.5, y: 3.3, yaw: -0.25}}
+  - {id: 10, name: box_a, class: box, movability: movable, prefab: box, aliases: [cardboard box, carton, package], pose: {x: 8.6, y: 2.9, yaw: 0.1}}
+  - {id: 11, name: box_b, class: box, movability: movable, prefab: box, scale: [1.2, 1.2, 1.0], aliases: [cardboard box, carton, package], pose: {x: 9.5, y: 2.7, yaw: -0.25}}
   - {id: 12, name: box_c, class: box, movability: movable, prefab: box, aliases: [cardboard box, carton, package], pose: {x: 2.3, y: 12.6, yaw: 0.5}}
   - {id: 13, name: gitterbox, class: container, movability: movable, prefab: container, aliases: [lattice box, mesh container, cage, bin], pose: {x: 2.0, y: 2.4, yaw: 0.0}}
   # Things that move by themselves or sit on a carrier
@@ -62,13 +66,13 @@ robot:
     distortion: [-0.05, 0.01, 0.0, 0.0, 0.0]
 
 route:
-  speed: 0.4
+  speed: 0.5
   turn_rate: 0.5
   start_yaw: 0.0
   waypoints:
-    - {x: 4.5, y: 5.5}
-    - {x: 14.5, y: 5.5}
-    - {x: 14.5, y: 10.5}
-    - {x: 4.5, y: 10.5}
-    - {x: 4.5, y: 5.5, yaw: 0.0}
-    - {x: 7.0, y: 5.5}
+    - {x: 3.4, y: 4.4}
+    - {x: 15.6, y: 4.4}
+    - {x: 15.6, y: 11.2}
+    - {x: 3.4, y: 11.2}
+    - {x: 3.4, y: 4.4, yaw: 0.0}
+    - {x: 6.0, y: 4.4}

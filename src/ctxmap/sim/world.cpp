@@ -271,7 +271,7 @@ void World::add_structure(const Scene& scene) {
     p.half_size = Vec3(0.5 * dir.norm(), 0.5 * thickness, 0.5 * height);
     p.material.albedo = to_albedo(color);
     p.material.texture = Texture::kNoise;
-    p.material.texture_scale = 3.0;
+    p.material.texture_scale = 0.6;
     add_primitive(p);
   };
   const double t = h.wall_thickness, X = h.size_x, Y = h.size_y;
@@ -478,9 +478,8 @@ Vec3 World::shade(const Hit& hit, const Vec3& ray_dir) const {
       break;
     }
     case Texture::kNoise: {
-      const Vec3 wq = p.shape == Shape::kFloor ? q : q;
-      const double n = 0.6 * value_noise(wq * (6.0 / s)) + 0.4 * value_noise(wq * (23.0 / s));
-      albedo *= 0.86 + 0.28 * n;
+      const double n = 0.6 * value_noise(q * (6.0 / s)) + 0.4 * value_noise(q * (23.0 / s));
+      albedo *= 0.88 + 0.24 * n;
       break;
     }
     case Texture::kStripes: {

@@ -96,24 +96,38 @@ cv::Mat render_overview(const io::Recording& rec, const OverviewOptions& opt) {
       cv::Point at = px(c) + cv::Point(-ts.width / 2, ts.height / 2);
       // Carried objects share their carrier's position: shift their label below it.
       if (o.carrier_id != 0) at.y += ts.height + 6;
+      at.x = std::clamp(at.x, 3, std::max(3, img.cols - ts.width - 3));
       cv::rectangle(img, at + cv::Point(-2, base), at + cv::Point(ts.width + 2, -ts.height - 2),
                     cv::Scalar(255, 255, 255), cv::FILLED);
       cv::putText(img, text, at, cv::FONT_HERSHEY_SIMPLEX, scale, cv::Scalar(20, 20, 20), 1, cv::LINE_AA);
     }
   }
-  // Legend.
+  // Legend in a column of its own, so it never hides part of the map.
+  constexpr int kLegendWidth = 180;
+  cv::Mat canvas(img.rows, img.cols + kLegendWidth, CV_8UC3, cv::Scalar(255, 255, 255));
+  img.copyTo(canvas(cv::Rect(0, 0, img.cols, img.rows)));
+  const int x0 = img.cols + 10;
   const std::pair<const char*, core::Movability> legend[] = {
       {"immovable", core::Movability::kImmovable},
       {"movable", core::Movability::kMovable},
       {"mobile", core::Movability::kMobile}};
-  int y = 22;
+  int y = 24;
   for (const auto& [name, m] : legend) {
-    cv::rectangle(img, cv::Rect(10, y - 12, 14, 14), movability_color(m), cv::FILLED);
-    cv::putText(img, name, cv::Point(30, y), cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(20, 20, 20), 1, cv::LINE_AA);
-    y += 20;
+    cv::rectangle(canvas, cv::Rect(x0, y - 12, 14, 14), movability_color(m), cv::FILLED);
+    cv::putText(canvas, name, cv::Point(x0 + 20, y), cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(20, 20, 20), 1, cv::LINE_AA);
+    y += 22;
   }
-  cv::putText(img, truth ? "poses: ground truth" : "poses: odometry", cv::Point(10, y + 4),
+  cv::circle(canvas, cv::Point(x0 + 7, y - 5), 2, cv::Scalar(40, 40, 40), cv::FILLED);
+  cv::putText(canvas, "laser points", cv::Point(x0 + 20, y), cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(20, 20, 20), 1, cv::LINE_AA);
+  y += 22;
+  cv::line(canvas, cv::Point(x0, y - 5), cv::Point(x0 + 14, y - 5), cv::Scalar(60, 160, 60), 2, cv::LINE_AA);
+  cv::putText(canvas, "route, camera", cv::Point(x0 + 20, y), cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(20, 20, 20), 1, cv::LINE_AA);
+  y += 30;
+  cv::putText(canvas, truth ? "poses: ground truth" : "poses: odometry", cv::Point(x0, y),
               cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(60, 60, 60), 1, cv::LINE_AA);
+  cv::putText(canvas, "grid: 1 m", cv::Point(x0, y + 20), cv::FONT_HERSHEY_SIMPLEX, 0.45,
+              cv::Scalar(60, 60, 60), 1, cv::LINE_AA);
+  img = canvas;
   return img;
 }
 

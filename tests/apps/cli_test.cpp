@@ -1,0 +1,131 @@
+// The CLI as a user meets it: help, one-line errors naming file, line and field, non-zero exits, and
+// no output left behind when a command fails.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int code = -1;
+  std::string out;  // stdout and stderr together
+};
+
+Result run(const std::string& args) {
+  const std::string cmd = std::string(CTXMAP_BINARY) + " " + args + " 2>&1";
+  Result r;
+  FILE* pipe = popen(cmd.c_str(), "r");
+  if (!pipe) return r;
+  std::array<char, 4096> buf;
+  while (std::fgets(buf.data(), buf.size(), pipe)) r.out += buf.data();
+  const int status = pclose(pipe);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+struct TempDir {
+  TempDir() {
+    std::random_device rd;
+    path = fs::temp_directory_path() / ("ctxmap-cli-" + std::to_string(rd()) + std::to_string(rd()));
+    fs::create_directories(path);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path, ec);
+  }
+  fs::path path;
+};
+
+TEST(Cli, HelpListsTheCommands) {
+  const Result r = run("--help");
+  EXPECT_EQ(r.code, 0);
+  for (const char* cmd : {"simulate", "check", "overview", "config"})
+    EXPECT_NE(r.out.find(cmd), std::string::npos) << cmd;
+  EXPECT_EQ(run("simulate --help").code, 0);
+  EXPECT_NE(run("no-such-command").code, 0);
+}
+
+TEST(Cli, MalformedSceneFailsWithFileLineFieldAndLeavesNoOutput) {
+  TempDir tmp;
+  const fs::path scene = tmp.path / "broken.yaml";
+  std::ofstream(scene) << "name: broken\nhall:\n  size_x: 20\n  size_y: -3\n"
+                          "route: {waypoints: [{x: 1, y: 1}, {x: 2, y: 1}]}\n";
+  const fs::path out = tmp.path / "rec";
+  const Result r = run("simulate --scene " + scene.string() + " --out " + out.string());
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.out.find("broken.yaml:4: hall.size_y"), std::string::npos) << r.out;
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << "one line: " << r.out;
+  EXPECT_FALSE(fs::exists(out));
+  for (const auto& e : fs::directory_iterator(tmp.path))
+    EXPECT_EQ(e.path().filename().string().find("rec"), std::string::npos) << e.path();
+}
+
+TEST(Cli, UnknownSceneKeyIsAnError) {
+  TempDir tmp;
+  const fs::path scene = tmp.path / "typo.yaml";
+  std::ofstream(scene) << "name: t\nroute:\n  sped: 0.4\n  waypoints: [{x: 1, y: 1}, {x: 2, y: 1}]\n";
+  const Result r = run("simulate --scene " + scene.string() + " --out " + (tmp.path / "o").string());
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.out.find("typo.yaml:3: route.sped: unknown key"), std::string::npos) << r.out;
+}
+
+TEST(Cli, SimulateCheckAndOverviewOnASmallScene) {
+  TempDir tmp;
+  const fs::path scene = tmp.path / "small.yaml";
+  std::ofstream(scene) << R"(name: small
+hall: {size_x: 6, size_y: 5, height: 3}
+objects:
+  - {id: 1, class: pallet, movability: movable, prefab: euro_pallet, pose: {x: 4, y: 2.5}}
+robot: {camera: {width: 96, height: 72}}
+route: {waypoints: [{x: 1, y: 2.5}, {x: 2, y: 2.5}]}
+)";
+  const fs::path rec = tmp.path / "rec";
+  Result r = run("simulate --scene " + scene.string() + " --out " + rec.string());
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("frames"), std::string::npos);
+  // A second run refuses to overwrite without --force.
+  EXPECT_EQ(run("simulate --scene " + scene.string() + " --out " + rec.string()).code, 1);
+  EXPECT_EQ(run("simulate --scene " + scene.string() + " --out " + rec.string() + " --force").code, 0);
+  r = run("check --recording " + rec.string());
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("ground truth: "), std::string::npos);
+  const fs::path png = tmp.path / "plan.png";
+  EXPECT_EQ(run("overview --recording " + rec.string() + " --out " + png.string()).code, 0);
+  EXPECT_GT(fs::file_size(png), 1000u);
+  const fs::path frame = tmp.path / "frame.png";
+  EXPECT_EQ(run("overview --recording " + rec.string() + " --frame 0 --out " + frame.string()).code, 0);
+  EXPECT_TRUE(fs::exists(frame));
+  r = run("overview --recording " + rec.string() + " --frame 99999 --out " + frame.string());
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.out.find("past the last frame"), std::string::npos) << r.out;
+}
+
+TEST(Cli, ConfigDefaultsAndCheck) {
+  Result r = run("config defaults");
+  EXPECT_EQ(r.code, 0);
+  EXPECT_NE(r.out.find("simulate:"), std::string::npos);
+  EXPECT_NE(r.out.find("jpeg_quality: 92  #"), std::string::npos) << r.out;
+  TempDir tmp;
+  const fs::path cfg = tmp.path / "c.yaml";
+  std::ofstream(cfg) << "simulate:\n  jpeg_quality: 80\n  image_fromat: png\n";
+  r = run("config check " + cfg.string());
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.out.find("c.yaml:3: simulate.image_fromat: unknown key"), std::string::npos) << r.out;
+  std::ofstream(cfg) << "simulate:\n  image_format: png\n";
+  EXPECT_EQ(run("config check " + cfg.string()).code, 0);
+}
+
+TEST(Cli, MissingRecordingNamesThePath) {
+  const Result r = run("check --recording /nonexistent/rec");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.out.find("/nonexistent/rec"), std::string::npos) << r.out;
+}
+
+}  // namespace
