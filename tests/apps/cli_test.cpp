@@ -129,3 +129,16 @@ TEST(Cli, MissingRecordingNamesThePath) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(Cli, ConfigRangeErrorsNameTheLine) {
+  TempDir tmp;
+  const fs::path cfg = tmp.path / "c.yaml";
+  std::ofstream(cfg) << "simulate:\n  jpeg_quality: 0\n";
+  const Result r = run("config check " + cfg.string());
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.out.find("c.yaml:2: simulate.jpeg_quality: must be in 1..100"), std::string::npos) << r.out;
+}
+
+}  // namespace

@@ -80,6 +80,21 @@ TEST(Recorder, RecordingOpensWithFullGroundTruth) {
   EXPECT_EQ(rec.frames()[0].odom, core::Pose2{});
 }
 
+TEST(Recorder, MotionBlurChangesTheImageButNotTheMask) {
+  Scene scene = parse_scene(testing::simple_scene_yaml(), "simple.yaml");
+  testing::TempDir sharp("rec-sharp"), blurred("rec-blur");
+  run(scene, sharp.path, 2);
+  scene.robot.camera.motion_blur_samples = 4;
+  scene.robot.camera.exposure_s = 0.2;
+  run(scene, blurred.path, 2);
+  const io::Recording a = io::Recording::open(sharp.path), b = io::Recording::open(blurred.path);
+  // Frame 6 has an image and is mid-drive: the camera moves 10 cm during the exposure.
+  const cv::Mat ia = a.load_image(6), ib = b.load_image(6);
+  ASSERT_FALSE(ia.empty());
+  EXPECT_GT(cv::norm(ia, ib, cv::NORM_L1) / ia.total(), 1.0);
+  EXPECT_EQ(cv::norm(a.load_gt_mask(6), b.load_gt_mask(6), cv::NORM_L1), 0.0);
+}
+
 TEST(Recorder, ExistingOutputIsRefusedAndLeftUntouched) {
   const Scene scene = parse_scene(testing::simple_scene_yaml(), "simple.yaml");
   testing::TempDir dir("rec-exists");

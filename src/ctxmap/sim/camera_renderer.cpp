@@ -46,7 +46,18 @@ RenderedView CameraRenderer::render(const core::Iso3& world_from_optical) const 
   const Vec3 centre = world_from_optical.translation();
   const auto& prims = world_.primitives();
   std::vector<std::vector<int>> tile_candidates(tile_bounds_.size());
-  for (int i = 0; i < static_cast<int>(prims.size()); ++i) {
+  // Candidates go into the tile lists nearest first, each with a lower bound on its hit distance,
+  // so a pixel stops testing as soon as the remaining candidates lie behind its nearest hit.
+  std::vector<double> near_bound(prims.size(), 0.0);
+  std::vector<int> order(prims.size());
+  for (std::size_t i = 0; i < prims.size(); ++i) {
+    order[i] = static_cast<int>(i);
+    const Primitive& p = prims[i];
+    if (p.shape == Shape::kFloor || p.shape == Shape::kCeiling) continue;
+    near_bound[i] = (centre - centre.cwiseMax(p.aabb_min).cwiseMin(p.aabb_max)).norm();
+  }
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return near_bound[a] < near_bound[b]; });
+  for (const int i : order) {
     const Primitive& p = prims[i];
     if (p.shape == Shape::kFloor || p.shape == Shape::kCeiling) {
       for (auto& c : tile_candidates) c.push_back(i);
@@ -96,11 +107,13 @@ RenderedView CameraRenderer::render(const core::Iso3& world_from_optical) const 
           const Vec3 dir = r_wo * ray;
           std::optional<Hit> hit;
           double limit = 1e6;
-          for (int c : cands)
+          for (int c : cands) {
+            if (near_bound[c] >= limit) break;
             if (auto h = world_.intersect_local(c, local_origins[c], centre, dir, 1e-9, limit)) {
               limit = h->t;
               hit = h;
             }
+          }
           if (!hit) {
             color[u] = cv::Vec3f(0, 0, 0);
             mask[u] = 0;
@@ -122,21 +135,23 @@ cv::Mat CameraRenderer::finish(const std::vector<cv::Mat>& colors, const CameraS
                                core::Rng& rng) const {
   const int w = model_.width, h = model_.height;
   cv::Mat out(h, w, CV_8UC3);
-  const double inv = 1.0 / colors.size();
+  const float inv = 1.0f / static_cast<float>(colors.size());
   const double half_diag2 = 0.25 * (double(w) * w + double(h) * h);
+  std::vector<float> gain_u(w);  // vignetting is separable in u and v up to the constant
+  for (int u = 0; u < w; ++u) gain_u[u] = static_cast<float>((u - model_.cx) * (u - model_.cx) / half_diag2);
+  const float scale = static_cast<float>(kGammaSize - 1);
   for (int v = 0; v < h; ++v) {
     auto* dst = out.ptr<cv::Vec3b>(v);
+    const float dv2 = static_cast<float>((v - model_.cy) * (v - model_.cy) / half_diag2);
     for (int u = 0; u < w; ++u) {
-      cv::Vec3f c(0, 0, 0);
-      for (const cv::Mat& m : colors) c += m.at<cv::Vec3f>(v, u);
-      c *= static_cast<float>(inv);
-      const double du = u - model_.cx, dv = v - model_.cy;
-      const double gain = 1.0 - spec.vignetting * (du * du + dv * dv) / half_diag2;
+      cv::Vec3f c = colors[0].at<cv::Vec3f>(v, u);
+      for (std::size_t k = 1; k < colors.size(); ++k) c += colors[k].at<cv::Vec3f>(v, u);
+      const float gain = (1.0f - static_cast<float>(spec.vignetting) * (gain_u[u] + dv2)) * inv;
       for (int ch = 0; ch < 3; ++ch) {
-        const double lin = std::clamp(c[ch] * gain, 0.0, 1.0);
-        const double value = gamma_[static_cast<int>(lin * (kGammaSize - 1) + 0.5)] +
+        const float lin = std::clamp(c[ch] * gain, 0.0f, 1.0f);
+        const double value = gamma_[static_cast<int>(lin * scale + 0.5f)] +
                              spec.noise_std * gaussians_[rng.next_u64() & (kGaussians - 1)];
-        dst[u][2 - ch] = static_cast<std::uint8_t>(std::clamp(std::lround(value), 0L, 255L));
+        dst[u][2 - ch] = static_cast<std::uint8_t>(std::clamp(value + 0.5, 0.0, 255.0));
       }
     }
   }
