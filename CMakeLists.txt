@@ -30,8 +30,10 @@ include(cmake/ctxmap_module.cmake)
 ctxmap_module(core DEPS Eigen3::Eigen yaml-cpp fmt::fmt Threads::Threads)
 ctxmap_module(io DEPS ctxmap_core ${OpenCV_LIBS} nlohmann_json::nlohmann_json)
 ctxmap_module(sim DEPS ctxmap_core ctxmap_io ${OpenCV_LIBS} TBB::tbb)
-ctxmap_module(viz DEPS ctxmap_core ctxmap_io ctxmap_sim ${OpenCV_LIBS})
-ctxmap_module(pipeline DEPS ctxmap_core ctxmap_io ctxmap_sim ctxmap_viz)
+ctxmap_module(slam DEPS ctxmap_core ctxmap_io ${OpenCV_LIBS} TBB::tbb)
+ctxmap_module(eval DEPS ctxmap_core ctxmap_io ctxmap_slam)
+ctxmap_module(viz DEPS ctxmap_core ctxmap_io ctxmap_sim ctxmap_slam ${OpenCV_LIBS})
+ctxmap_module(pipeline DEPS ctxmap_core ctxmap_io ctxmap_sim ctxmap_viz ctxmap_slam ctxmap_eval)
 
 add_subdirectory(apps)
 

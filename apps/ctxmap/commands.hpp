@@ -9,5 +9,7 @@ void register_config(CLI::App& app);
 void register_simulate(CLI::App& app);
 void register_check(CLI::App& app);
 void register_overview(CLI::App& app);
+void register_slam(CLI::App& app);
+void register_trajectory_eval(CLI::App& app);
 
 }  // namespace ctxmap::app

@@ -1,0 +1,7 @@
+#include "commands.hpp"
+
+namespace ctxmap::app {
+
+void register_slam(CLI::App&) {}
+
+}  // namespace ctxmap::app

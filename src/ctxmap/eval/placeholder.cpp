@@ -1,0 +1,1 @@
+#include "ctxmap/core/trajectory.hpp"

@@ -1,0 +1,1 @@
+#include "ctxmap/io/carmen.hpp"

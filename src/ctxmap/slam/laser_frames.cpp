@@ -1,0 +1,1 @@
+#include "ctxmap/slam/laser_frames.hpp"
