@@ -6,16 +6,19 @@
 
 #include "ctxmap/core/config_fields.hpp"
 #include "ctxmap/sim/recorder_config.hpp"
+#include "ctxmap/slam/slam_config.hpp"
 
 namespace ctxmap::pipeline {
 
 struct PipelineConfig {
   sim::RecorderConfig simulate;
+  slam::SlamConfig slam;
 };
 
 template <class V>
 void visit_fields(V& v, PipelineConfig& c) {
   v.section("simulate", c.simulate, "the built-in recorder (ctxmap simulate)");
+  v.section("slam", c.slam, "geometric mapping: particle-filter SLAM");
 }
 
 // Reads a config file; keys not given keep their defaults, unknown keys are an error.

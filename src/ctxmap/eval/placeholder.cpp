@@ -1,1 +1,0 @@
-#include "ctxmap/core/trajectory.hpp"

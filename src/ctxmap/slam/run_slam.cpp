@@ -1,0 +1,25 @@
+#include "ctxmap/slam/run_slam.hpp"
+
+#include <chrono>
+
+#include "ctxmap/core/progress.hpp"
+
+namespace ctxmap::slam {
+
+SlamResult run_slam(const std::vector<LaserFrame>& frames, const SlamConfig& config) {
+  const auto start = std::chrono::steady_clock::now();
+  ParticleFilter filter(config);
+  core::Progress progress("slam", frames.size(), "scans");
+  for (const LaserFrame& f : frames) {
+    filter.add_frame(f);
+    progress.tick();
+  }
+  progress.finish();
+  SlamResult r;
+  r.trajectory = filter.trajectory();
+  r.stats = filter.stats();
+  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return r;
+}
+
+}  // namespace ctxmap::slam

@@ -1,0 +1,125 @@
+#include "ctxmap/slam/scan_matcher.hpp"
+
+#include <Eigen/Cholesky>
+#include <cmath>
+
+namespace ctxmap::slam {
+namespace {
+
+// Gauss-Newton on sum_i (1 - M(T(pose) p_i))^2, as Hector SLAM does on its occupancy maps.
+core::Pose2 refine(const LikelihoodField& field, const std::vector<core::Vec2>& points,
+                   core::Pose2 pose, int iterations) {
+  for (int it = 0; it < iterations; ++it) {
+    Eigen::Matrix3d h = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d g = Eigen::Vector3d::Zero();
+    const double c = std::cos(pose.theta), s = std::sin(pose.theta);
+    for (const core::Vec2& p : points) {
+      const core::Vec2 w(pose.x + c * p.x() - s * p.y(), pose.y + s * p.x() + c * p.y());
+      core::Vec2 grad;
+      const double m = field.value_and_gradient(w, grad);
+      if (grad.squaredNorm() == 0.0) continue;  // outside the mapped area: no information
+      const double dth = grad.x() * (-s * p.x() - c * p.y()) + grad.y() * (c * p.x() - s * p.y());
+      const Eigen::Vector3d j(grad.x(), grad.y(), dth);
+      h += j * j.transpose();
+      g += j * (1.0 - m);
+    }
+    if (h.determinant() < 1e-9) break;
+    const Eigen::Vector3d delta = h.ldlt().solve(g);
+    // Large steps mean the linearisation is off; cap them so one bad iteration cannot jump away.
+    const double step = std::hypot(delta.x(), delta.y());
+    const double scale = step > 0.2 ? 0.2 / step : 1.0;
+    pose.x += scale * delta.x();
+    pose.y += scale * delta.y();
+    pose.theta = core::normalize_angle(pose.theta + std::clamp(scale * delta.z(), -0.2, 0.2));
+    if (step < 1e-4 && std::abs(delta.z()) < 1e-4) break;
+  }
+  return pose;
+}
+
+double mean_value(const LikelihoodField& field, const std::vector<core::Vec2>& points,
+                  const core::Pose2& pose) {
+  if (points.empty()) return 0.0;
+  double sum = 0;
+  const double c = std::cos(pose.theta), s = std::sin(pose.theta);
+  for (const core::Vec2& p : points)
+    sum += field.value(core::Vec2(pose.x + c * p.x() - s * p.y(), pose.y + s * p.x() + c * p.y()));
+  return sum / points.size();
+}
+
+// Gaussian approximation of the match's uncertainty: residual variance times the inverse of the
+// Gauss-Newton Hessian (the improved proposal of Grisetti et al. samples from it).
+Eigen::Matrix3d covariance(const LikelihoodField& field, const std::vector<core::Vec2>& points,
+                           const core::Pose2& pose) {
+  Eigen::Matrix3d h = Eigen::Matrix3d::Zero();
+  double sum_r2 = 0;
+  int n = 0;
+  const double c = std::cos(pose.theta), s = std::sin(pose.theta);
+  for (const core::Vec2& p : points) {
+    const core::Vec2 w(pose.x + c * p.x() - s * p.y(), pose.y + s * p.x() + c * p.y());
+    core::Vec2 grad;
+    const double m = field.value_and_gradient(w, grad);
+    if (grad.squaredNorm() == 0.0) continue;
+    const double dth = grad.x() * (-s * p.x() - c * p.y()) + grad.y() * (c * p.x() - s * p.y());
+    const Eigen::Vector3d j(grad.x(), grad.y(), dth);
+    h += j * j.transpose();
+    sum_r2 += (1 - m) * (1 - m);
+    ++n;
+  }
+  if (n < 4 || h.determinant() < 1e-12) return Eigen::Matrix3d::Identity() * 1e-4;
+  return h.inverse() * (sum_r2 / (n - 3));
+}
+
+}  // namespace
+
+MatchResult match_scan(const LikelihoodField& coarse, const LikelihoodField& fine,
+                       const std::vector<core::Vec2>& points,
+                       const std::vector<core::Pose2>& initial, const MatchOptions& options) {
+  MatchResult best;
+  best.pose = initial.front();
+  best.score = mean_value(fine, points, best.pose);
+  // Heading errors move far points by metres, beyond any local optimiser's reach: try a fan of
+  // headings around every initial guess on the coarse level first (one lookup per point and
+  // heading), then refine only the most promising seed.
+  core::Pose2 seed = initial.front();
+  double seed_score = -1.0;
+  for (const core::Pose2& start : initial) {
+    for (double d = 0.0; d <= options.search_angle + 1e-9; d += options.search_step)
+      for (double sign : {-1.0, 1.0}) {
+        if (d == 0.0 && sign < 0) continue;
+        const core::Pose2 candidate{start.x, start.y, core::normalize_angle(start.theta + sign * d)};
+        const double sc = mean_value(coarse, points, candidate);
+        if (sc > seed_score) seed_score = sc, seed = candidate;
+      }
+  }
+  core::Pose2 pose = refine(coarse, points, seed, options.iterations);
+  pose = refine(fine, points, pose, options.iterations);
+  const double score = mean_value(fine, points, pose);
+  if (score > best.score) {
+    best.score = score;
+    best.pose = pose;
+  }
+  best.accepted = best.score >= options.min_score;
+  if (!best.accepted) {
+    best.pose = initial.front();
+    best.score = mean_value(fine, points, best.pose);
+  }
+  best.covariance = covariance(fine, points, best.pose);
+  return best;
+}
+
+double log_likelihood(const LikelihoodField& fine, double field_sigma, double likelihood_sigma,
+                      const std::vector<core::Vec2>& points, const core::Pose2& pose) {
+  // The field holds exp(-d^2 / 2 s^2), so ln(M) * s^2 / sigma_l^2 = -d^2 / (2 sigma_l^2). Values
+  // below the kernel's reach count as the reach: a point far from the map is unlikely, not impossible.
+  constexpr double kFloor = 0.04;  // exp(-d^2/2s^2) at d ~ 2.5 s
+  const double scale = (field_sigma * field_sigma) / (likelihood_sigma * likelihood_sigma);
+  double l = 0;
+  const double c = std::cos(pose.theta), s = std::sin(pose.theta);
+  for (const core::Vec2& p : points) {
+    const core::Vec2 w(pose.x + c * p.x() - s * p.y(), pose.y + s * p.x() + c * p.y());
+    l += std::log(std::max(kFloor, fine.value(w))) * scale;
+  }
+  return l;
+}
+
+}  // namespace ctxmap::slam
