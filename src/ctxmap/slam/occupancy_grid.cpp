@@ -1,0 +1,284 @@
+#include "ctxmap/slam/occupancy_grid.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <string>
+
+#include "ctxmap/core/error.hpp"
+
+namespace ctxmap::slam {
+namespace {
+
+using core::Vec2;
+
+double logit(double p) {
+  return std::log(p / (1.0 - p));
+}
+
+void require(bool ok, const std::string& field, const std::string& message) {
+  if (!ok) throw core::Error(message, {"", 0, field});
+}
+
+// Clips the segment a-b (cell coordinates) to [0, w) x [0, h) (Liang-Barsky). Returns false when
+// nothing is left; end_clipped tells whether b moved.
+bool clip(Vec2& a, Vec2& b, double w, double h, bool& end_clipped) {
+  // Stay a hair inside the upper borders so floor() never yields w or h.
+  const double xmax = w - 1e-9, ymax = h - 1e-9;
+  const Vec2 d = b - a;
+  double t0 = 0.0, t1 = 1.0;
+  const double p[4] = {-d.x(), d.x(), -d.y(), d.y()};
+  const double q[4] = {a.x(), xmax - a.x(), a.y(), ymax - a.y()};
+  for (int i = 0; i < 4; ++i) {
+    if (p[i] == 0.0) {
+      if (q[i] < 0.0) return false;
+      continue;
+    }
+    const double t = q[i] / p[i];
+    if (p[i] < 0.0)
+      t0 = std::max(t0, t);
+    else
+      t1 = std::min(t1, t);
+    if (t0 > t1) return false;
+  }
+  end_clipped = t1 < 1.0;
+  const Vec2 a0 = a;
+  a = a0 + t0 * d;
+  b = a0 + t1 * d;
+  return true;
+}
+
+// Visits the cells a segment (cell coordinates, both ends inside the grid) passes, one per step
+// along its major axis, from the start's cell up to but excluding the end's cell; the end's cell
+// too when include_end. The minor coordinate is fixed point (32 fractional bits) sampled at the
+// centre of each major-axis cell and clamped to the rows/columns of the two ends, which keeps it
+// inside the grid without a bounds check per cell.
+template <class Visit>
+inline void trace(const Vec2& a, const Vec2& b, int width, bool include_end, Visit&& visit) {
+  const int cx0 = static_cast<int>(a.x()), cy0 = static_cast<int>(a.y());
+  const int cx1 = static_cast<int>(b.x()), cy1 = static_cast<int>(b.y());
+  const double dx = b.x() - a.x(), dy = b.y() - a.y();
+  constexpr double kOne = 4294967296.0;  // 2^32
+  if (std::abs(dx) >= std::abs(dy)) {
+    const int n = std::abs(cx1 - cx0);
+    const int sx = cx1 >= cx0 ? 1 : -1;
+    const double slope = dx != 0.0 ? dy / dx : 0.0;
+    const int lo = std::min(cy0, cy1), hi = std::max(cy0, cy1);
+    std::int64_t yf = std::llround((a.y() + (cx0 + 0.5 - a.x()) * slope) * kOne);
+    const std::int64_t step = std::llround(sx * slope * kOne);
+    int cx = cx0;
+    for (int k = 0; k < n; ++k, cx += sx, yf += step) {
+      const int cy = std::clamp(static_cast<int>(yf >> 32), lo, hi);
+      visit(static_cast<std::size_t>(cy) * width + cx);
+    }
+    if (n == 0 && cy0 != cy1) visit(static_cast<std::size_t>(cy0) * width + cx0);
+  } else {
+    const int n = std::abs(cy1 - cy0);
+    const int sy = cy1 >= cy0 ? 1 : -1;
+    const double slope = dx / dy;
+    const int lo = std::min(cx0, cx1), hi = std::max(cx0, cx1);
+    std::int64_t xf = std::llround((a.x() + (cy0 + 0.5 - a.y()) * slope) * kOne);
+    const std::int64_t step = std::llround(sy * slope * kOne);
+    int cy = cy0;
+    for (int k = 0; k < n; ++k, cy += sy, xf += step) {
+      const int cx = std::clamp(static_cast<int>(xf >> 32), lo, hi);
+      visit(static_cast<std::size_t>(cy) * width + cx);
+    }
+    if (n == 0 && cx0 != cx1) visit(static_cast<std::size_t>(cy0) * width + cx0);
+  }
+  if (include_end) visit(static_cast<std::size_t>(cy1) * width + cx1);
+}
+
+struct FrameTransform {
+  double c, s, x, y;
+  Vec2 apply(const Vec2& p) const { return {c * p.x() - s * p.y() + x, s * p.x() + c * p.y() + y}; }
+  Vec2 rotate(const Vec2& d) const { return {c * d.x() - s * d.y(), s * d.x() + c * d.y()}; }
+};
+
+}  // namespace
+
+void validate(const OccupancyGridConfig& c) {
+  require(c.resolution > 0.0 && std::isfinite(c.resolution), "resolution", "must be positive");
+  require(c.log_odds_hit > 0.0, "log_odds_hit", "must be positive");
+  require(c.log_odds_miss < 0.0, "log_odds_miss", "must be negative");
+  require(c.log_odds_min < 0.0, "log_odds_min", "must be negative");
+  require(c.log_odds_max > 0.0, "log_odds_max", "must be positive");
+  require(c.max_range > 0.0 && std::isfinite(c.max_range), "max_range", "must be positive");
+  require(c.margin >= 0.0 && std::isfinite(c.margin), "margin", "must be zero or positive");
+  require(c.free_threshold > 0.0 && c.free_threshold < 1.0, "free_threshold", "must lie in (0, 1)");
+  require(c.occupied_threshold > c.free_threshold && c.occupied_threshold < 1.0,
+          "occupied_threshold", "must lie in (free_threshold, 1)");
+}
+
+OccupancyGrid::OccupancyGrid(double origin_x, double origin_y, double resolution, int width,
+                             int height, double occupied_threshold, double free_threshold)
+    : origin_x_(origin_x),
+      origin_y_(origin_y),
+      resolution_(resolution),
+      width_(width),
+      height_(height),
+      occupied_threshold_(occupied_threshold),
+      free_threshold_(free_threshold) {
+  if (!(resolution > 0.0) || width < 0 || height < 0)
+    throw core::Error("invalid occupancy grid geometry");
+  const std::size_t n = static_cast<std::size_t>(width) * static_cast<std::size_t>(height);
+  log_odds_.assign(n, 0.0f);
+  observed_.assign(n, 0);
+  hits_.assign(n, 0);
+  sum_x_.assign(n, 0.0);
+  sum_y_.assign(n, 0.0);
+  first_frame_.assign(n, -1);
+  first_laser_.assign(n, -1);
+}
+
+void OccupancyGrid::world_to_cell(const Vec2& p, int& cx, int& cy) const {
+  cx = static_cast<int>(std::floor((p.x() - origin_x_) / resolution_));
+  cy = static_cast<int>(std::floor((p.y() - origin_y_) / resolution_));
+}
+
+Vec2 OccupancyGrid::cell_center(int cx, int cy) const {
+  return {origin_x_ + (cx + 0.5) * resolution_, origin_y_ + (cy + 0.5) * resolution_};
+}
+
+double OccupancyGrid::probability(int cx, int cy) const {
+  return 1.0 - 1.0 / (1.0 + std::exp(static_cast<double>(log_odds_[index(cx, cy)])));
+}
+
+CellState OccupancyGrid::state(int cx, int cy) const {
+  const std::size_t i = index(cx, cy);
+  if (!observed_[i]) return CellState::kUnknown;
+  const double p = 1.0 - 1.0 / (1.0 + std::exp(static_cast<double>(log_odds_[i])));
+  if (p >= occupied_threshold_) return CellState::kOccupied;
+  if (p <= free_threshold_) return CellState::kFree;
+  return CellState::kUnknown;
+}
+
+void OccupancyGrid::add_endpoint(std::size_t cell, const Vec2& p, int frame, int laser) {
+  if (hits_[cell]++ == 0) {
+    first_frame_[cell] = frame;
+    first_laser_[cell] = laser;
+  }
+  sum_x_[cell] += p.x();
+  sum_y_[cell] += p.y();
+}
+
+Vec2 OccupancyGrid::mean_endpoint(int cx, int cy) const {
+  const std::size_t i = index(cx, cy);
+  if (hits_[i] == 0) return cell_center(cx, cy);
+  return {sum_x_[i] / hits_[i], sum_y_[i] / hits_[i]};
+}
+
+OccupancyGrid build_occupancy_grid(const std::vector<LaserFrame>& frames,
+                                   const core::Trajectory& poses, const OccupancyGridConfig& cfg) {
+  validate(cfg);
+  if (frames.size() != poses.size())
+    throw core::Error("occupancy grid: " + std::to_string(frames.size()) + " laser frames but " +
+                      std::to_string(poses.size()) + " poses");
+  std::vector<FrameTransform> tf(frames.size());
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    const core::Pose2& p = poses[i].pose;
+    tf[i] = {std::cos(p.theta), std::sin(p.theta), p.x, p.y};
+  }
+  const double max_range = cfg.max_range;
+  const double max_range2 = max_range * max_range;
+
+  // Bounds: laser origins and endpoints truncated to max_range.
+  Vec2 lo = Vec2::Constant(1e300), hi = Vec2::Constant(-1e300);
+  auto extend = [&](const Vec2& p) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  };
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    extend(tf[i].apply(Vec2::Zero()));
+    for (const auto& e : frames[i].endpoints) {
+      const Vec2 d = e.point - e.origin;
+      const double r2 = d.squaredNorm();
+      const Vec2 end = r2 > max_range2 ? Vec2(e.origin + d * (max_range / std::sqrt(r2))) : e.point;
+      extend(tf[i].apply(e.origin));
+      extend(tf[i].apply(end));
+    }
+  }
+  if (lo.x() > hi.x()) lo = hi = Vec2::Zero();
+  const double res = cfg.resolution;
+  // At least two cells of margin so endpoints never sit on the border.
+  const double margin = std::max(cfg.margin, 2.0 * res);
+  const double ox = std::floor((lo.x() - margin) / res) * res;
+  const double oy = std::floor((lo.y() - margin) / res) * res;
+  const double wx = std::ceil((hi.x() + margin - ox) / res);
+  const double wy = std::ceil((hi.y() + margin - oy) / res);
+  if (wx * wy > 4e8)
+    throw core::Error("occupancy grid: the data spans " + std::to_string(wx * res) + " x " +
+                      std::to_string(wy * res) + " m, too large for resolution " +
+                      std::to_string(res) + " m (check the poses)");
+  OccupancyGrid grid(ox, oy, res, static_cast<int>(wx), static_cast<int>(wy),
+                     cfg.occupied_threshold, cfg.free_threshold);
+  const int w = grid.width(), h = grid.height();
+
+  std::vector<float>& lo_odds = grid.log_odds_data();
+  // Frame that last updated each cell: one update per cell and frame.
+  std::vector<std::int32_t> stamp(lo_odds.size(), -1);
+  const float hit = static_cast<float>(cfg.log_odds_hit);
+  const float miss = static_cast<float>(cfg.log_odds_miss);
+  const float lmin = static_cast<float>(cfg.log_odds_min);
+  const float lmax = static_cast<float>(cfg.log_odds_max);
+  // Same arithmetic as world_to_cell, so a point on a cell border lands in the same cell.
+  auto to_grid = [&](const Vec2& p) { return Vec2((p.x() - ox) / res, (p.y() - oy) / res); };
+
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    const LaserFrame& f = frames[i];
+    const FrameTransform& t = tf[i];
+    const std::int32_t s = static_cast<std::int32_t>(i);
+    for (const auto& e : f.endpoints) {
+      if ((e.point - e.origin).squaredNorm() > max_range2) continue;
+      const Vec2 p = t.apply(e.point);
+      const Vec2 g = to_grid(p);
+      const std::size_t c = static_cast<std::size_t>(g.y()) * w + static_cast<std::size_t>(g.x());
+      if (stamp[c] != s) {
+        stamp[c] = s;
+        lo_odds[c] = std::min(lo_odds[c] + hit, lmax);
+      }
+      grid.add_endpoint(c, p, f.index, e.laser);
+    }
+    auto free_cell = [&](std::size_t c) {
+      if (stamp[c] == s) return;
+      stamp[c] = s;
+      lo_odds[c] = std::max(lo_odds[c] + miss, lmin);
+    };
+    auto free_ray = [&](Vec2 a, Vec2 b, bool end_free) {
+      bool clipped = false;
+      if (!clip(a, b, w, h, clipped)) return;
+      trace(a, b, w, end_free || clipped, free_cell);
+    };
+    for (const auto& e : f.endpoints) {
+      const Vec2 d = e.point - e.origin;
+      const double r2 = d.squaredNorm();
+      const Vec2 a = to_grid(t.apply(e.origin));
+      if (r2 > max_range2) {
+        free_ray(a, to_grid(t.apply(e.origin + d * (max_range / std::sqrt(r2)))), true);
+      } else {
+        free_ray(a, to_grid(t.apply(e.point)), false);
+      }
+    }
+    for (const auto& [dir, origin] : f.no_return) {
+      const Vec2 a = to_grid(t.apply(origin));
+      const Vec2 b = to_grid(t.apply(origin) + t.rotate(dir.normalized()) * max_range);
+      free_ray(a, b, true);
+    }
+  }
+  std::vector<std::uint8_t>& observed = grid.observed_data();
+  for (std::size_t c = 0; c < stamp.size(); ++c) observed[c] = stamp[c] >= 0;
+  return grid;
+}
+
+std::vector<GmPoint> occupied_points(const OccupancyGrid& grid) {
+  std::vector<GmPoint> out;
+  for (int cy = 0; cy < grid.height(); ++cy)
+    for (int cx = 0; cx < grid.width(); ++cx) {
+      if (grid.hits(cx, cy) == 0 || grid.state(cx, cy) != CellState::kOccupied) continue;
+      out.push_back({grid.mean_endpoint(cx, cy), grid.first_frame(cx, cy), grid.first_laser(cx, cy),
+                     grid.hits(cx, cy)});
+    }
+  return out;
+}
+
+}  // namespace ctxmap::slam
