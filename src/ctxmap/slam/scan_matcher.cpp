@@ -2,38 +2,57 @@
 
 #include <Eigen/Cholesky>
 #include <cmath>
+#include <limits>
 
 namespace ctxmap::slam {
 namespace {
 
-// Gauss-Newton on sum_i (1 - M(T(pose) p_i))^2, as Hector SLAM does on its occupancy maps.
+// Gauss-Newton on sum_i (1 - M(T(pose) p_i))^2, as Hector SLAM does on its occupancy maps, made
+// monotonic: a step that raises the cost is taken back and retried at half length, so more
+// iterations can never walk away from a good solution.
 core::Pose2 refine(const LikelihoodField& field, const std::vector<core::Vec2>& points,
                    core::Pose2 pose, int iterations) {
-  for (int it = 0; it < iterations; ++it) {
+  core::Pose2 best = pose;
+  double best_cost = std::numeric_limits<double>::infinity();
+  Eigen::Vector3d best_delta = Eigen::Vector3d::Zero();
+  double shrink = 1.0;
+  for (int it = 0; it <= iterations; ++it) {
     Eigen::Matrix3d h = Eigen::Matrix3d::Zero();
     Eigen::Vector3d g = Eigen::Vector3d::Zero();
+    double cost = 0;
     const double c = std::cos(pose.theta), s = std::sin(pose.theta);
     for (const core::Vec2& p : points) {
       const core::Vec2 w(pose.x + c * p.x() - s * p.y(), pose.y + s * p.x() + c * p.y());
       core::Vec2 grad;
       const double m = field.value_and_gradient(w, grad);
+      cost += (1.0 - m) * (1.0 - m);
       if (grad.squaredNorm() == 0.0) continue;  // outside the mapped area: no information
       const double dth = grad.x() * (-s * p.x() - c * p.y()) + grad.y() * (c * p.x() - s * p.y());
       const Eigen::Vector3d j(grad.x(), grad.y(), dth);
       h += j * j.transpose();
       g += j * (1.0 - m);
     }
-    if (h.determinant() < 1e-9) break;
-    const Eigen::Vector3d delta = h.ldlt().solve(g);
-    // Large steps mean the linearisation is off; cap them so one bad iteration cannot jump away.
+    Eigen::Vector3d delta;
+    if (cost < best_cost) {
+      best_cost = cost;
+      best = pose;
+      shrink = 1.0;
+      if (it == iterations || h.determinant() < 1e-9) break;
+      delta = h.ldlt().solve(g);
+      best_delta = delta;
+    } else {
+      shrink *= 0.5;  // the last step overshot: retry from the best pose with a shorter one
+      if (shrink < 1.0 / 16) break;
+      delta = best_delta * shrink;
+    }
+    // Large steps mean the linearisation is off; cap them so one bad step cannot jump away.
     const double step = std::hypot(delta.x(), delta.y());
     const double scale = step > 0.2 ? 0.2 / step : 1.0;
-    pose.x += scale * delta.x();
-    pose.y += scale * delta.y();
-    pose.theta = core::normalize_angle(pose.theta + std::clamp(scale * delta.z(), -0.2, 0.2));
-    if (step < 1e-4 && std::abs(delta.z()) < 1e-4) break;
+    pose = {best.x + scale * delta.x(), best.y + scale * delta.y(),
+            core::normalize_angle(best.theta + std::clamp(scale * delta.z(), -0.2, 0.2))};
+    if (step * scale < 1e-4 && std::abs(delta.z()) < 1e-5) break;
   }
-  return pose;
+  return best;
 }
 
 double mean_value(const LikelihoodField& field, const std::vector<core::Vec2>& points,
