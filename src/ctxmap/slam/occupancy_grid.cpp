@@ -12,9 +12,6 @@ namespace {
 
 using core::Vec2;
 
-double logit(double p) {
-  return std::log(p / (1.0 - p));
-}
 
 void require(bool ok, const std::string& field, const std::string& message) {
   if (!ok) throw core::Error(message, {"", 0, field});
