@@ -12,7 +12,6 @@ namespace {
 
 using core::Vec2;
 
-
 void require(bool ok, const std::string& field, const std::string& message) {
   if (!ok) throw core::Error(message, {"", 0, field});
 }
