@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "ctxmap/core/geometry.hpp"
+#include "ctxmap/core/trajectory.hpp"
 
 namespace ctxmap::io {
 
@@ -35,11 +36,20 @@ struct CarmenLog {
 struct CarmenReadOptions {
   // FLASER records carry no maximum range; readings at or beyond it are "no return".
   double max_range = 81.0;
+  // Consecutive laser records further apart than this (time or odometry travel) get a warning: a
+  // scan matcher's motion prior is unreliable across such gaps. Subsampled logs such as Intel
+  // (~3 s between scans) exceed the time limit at most records, so consumers summarise.
+  double max_gap_s = 2.0;
+  double max_gap_m = 1.0;
 };
 
 // Throws core::Error naming file, line and field on a malformed laser record.
 CarmenLog read_carmen(const std::filesystem::path& path, const CarmenReadOptions& options = {});
 CarmenLog parse_carmen(const std::string& text, const std::string& name,
                        const CarmenReadOptions& options = {});
+
+// The logged odometry as a trajectory (dead reckoning): index = laser record number from 0,
+// stamp_ns = llround(stamp_s * 1e9), pose = odom.
+core::Trajectory odometry_trajectory(const CarmenLog& log);
 
 }  // namespace ctxmap::io
