@@ -6,6 +6,7 @@
 
 #include "ctxmap/core/config_fields.hpp"
 #include "ctxmap/sim/recorder_config.hpp"
+#include "ctxmap/slam/occupancy_grid.hpp"
 #include "ctxmap/slam/slam_config.hpp"
 
 namespace ctxmap::pipeline {
@@ -13,12 +14,14 @@ namespace ctxmap::pipeline {
 struct PipelineConfig {
   sim::RecorderConfig simulate;
   slam::SlamConfig slam;
+  slam::OccupancyGridConfig map;
 };
 
 template <class V>
 void visit_fields(V& v, PipelineConfig& c) {
   v.section("simulate", c.simulate, "the built-in recorder (ctxmap simulate)");
   v.section("slam", c.slam, "geometric mapping: particle-filter SLAM");
+  v.section("map", c.map, "the occupancy grid and point map built from the final poses");
 }
 
 // Reads a config file; keys not given keep their defaults, unknown keys are an error.

@@ -1,0 +1,52 @@
+#pragma once
+// Stage 1 of the pipeline, geometric mapping: laser frames in, poses and the geometric map out.
+// Poses come from the particle filter, from a file (users with their own localization), or from a
+// simulated recording's ground truth (the oracle). Writes into the run directory:
+//   poses.csv      every frame: index, stamp_ns, x, y, theta (map frame)
+//   gm_points.csv  the point map GM: one point per occupied cell, with frame and laser
+//   map.yaml + map.pgm   ROS map_server / nav2 occupancy map
+//   map.png        the map with the trajectory (and ground truth or odometry for comparison)
+//   slam_summary.json    source, counts, timings
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "ctxmap/core/trajectory.hpp"
+#include "ctxmap/slam/laser_frames.hpp"
+#include "ctxmap/slam/occupancy_grid.hpp"
+#include "ctxmap/slam/slam_config.hpp"
+
+namespace ctxmap::pipeline {
+
+enum class PoseSource { kSlam, kFile, kOracle };
+
+struct SlamStageOptions {
+  PoseSource source = PoseSource::kSlam;
+  std::filesystem::path poses_file;               // kFile
+  std::optional<core::Trajectory> ground_truth;   // the oracle's poses, and drawn for comparison
+  slam::SlamConfig slam;
+  slam::OccupancyGridConfig grid;
+};
+
+struct SlamStageSummary {
+  std::string source;
+  int frames = 0;
+  int integrated = 0;
+  int resamplings = 0;
+  int rejected_matches = 0;
+  std::size_t gm_points = 0;
+  double slam_wall_s = 0.0;
+  double map_wall_s = 0.0;
+};
+
+SlamStageSummary run_slam_stage(const std::vector<slam::LaserFrame>& frames,
+                                const SlamStageOptions& options, const std::filesystem::path& out);
+
+// Poses for the frames from a trajectory file: by frame index when the file is a poses.csv with the
+// same indices, otherwise by interpolating its time stamps at the frames' stamps.
+core::Trajectory poses_for_frames(const std::vector<slam::LaserFrame>& frames,
+                                  const core::Trajectory& given, const std::string& name);
+
+}  // namespace ctxmap::pipeline
