@@ -1,5 +1,6 @@
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
 
@@ -45,7 +46,13 @@ void register_slam(CLI::App& app) {
     std::vector<slam::LaserFrame> frames;
     if (!args->carmen.empty()) {
       const io::CarmenLog log = io::read_carmen(args->carmen);
-      for (const auto& w : log.warnings) std::cerr << "ctxmap: warning: " << w << '\n';
+      // Subsampled benchmark logs warn on most records (gaps): show a few and count the rest.
+      constexpr std::size_t kShown = 5;
+      for (std::size_t i = 0; i < std::min(kShown, log.warnings.size()); ++i)
+        std::cerr << "ctxmap: warning: " << log.warnings[i] << '\n';
+      if (log.warnings.size() > kShown)
+        std::cerr << "ctxmap: warning: ... and " << log.warnings.size() - kShown
+                  << " more (time going back, gaps between records; see docs/slam-data.md)\n";
       frames = slam::frames_from_carmen(log);
     } else {
       const io::Recording rec = io::Recording::open(args->recording);

@@ -142,3 +142,39 @@ TEST(Cli, ConfigRangeErrorsNameTheLine) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(Cli, SlamOnACarmenLogWritesTheMapAndEvaluates) {
+  const fs::path log = fs::path(CTXMAP_SHARED_DATA_DIR) / "slam" / "csail" / "csail-noisy-odom.log";
+  if (!fs::exists(log)) GTEST_SKIP() << "no shared data at " << log;
+  TempDir tmp;
+  Result r = run("slam --carmen " + log.string() + " --out " + (tmp.path / "run").string() + " --particles 10");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("integrated"), std::string::npos) << r.out;
+  for (const char* f : {"poses.csv", "gm_points.csv", "map.yaml", "map.pgm", "map.png", "slam_summary.json"})
+    EXPECT_TRUE(fs::exists(tmp.path / "run" / f)) << f;
+  const fs::path ref = log.parent_path() / "csail-reference.poses";
+  r = run("trajectory-eval --estimate " + (tmp.path / "run" / "poses.csv").string() + " --reference " +
+          ref.string() + " --json " + (tmp.path / "eval.json").string());
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("ATE"), std::string::npos) << r.out;
+  EXPECT_TRUE(fs::exists(tmp.path / "eval.json"));
+}
+
+TEST(Cli, SlamInputErrorsAreOneLine) {
+  TempDir tmp;
+  Result r = run("slam --out " + (tmp.path / "o").string());
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.out.find("exactly one of --recording and --carmen"), std::string::npos) << r.out;
+  const fs::path bad = tmp.path / "bad.log";
+  std::ofstream(bad) << "FLASER 3 1.0 2.0\n";
+  r = run("slam --carmen " + bad.string() + " --out " + (tmp.path / "o").string());
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.out.find("bad.log:1"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(tmp.path / "o"));
+  r = run("slam --carmen " + bad.string() + " --oracle --out " + (tmp.path / "o").string());
+  EXPECT_NE(r.code, 0);
+}
+
+}  // namespace
