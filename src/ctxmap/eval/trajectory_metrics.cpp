@@ -14,6 +14,7 @@
 #include "ctxmap/core/error.hpp"
 #include "ctxmap/io/atomic_write.hpp"
 #include "ctxmap/io/csv.hpp"
+#include "ctxmap/io/text_fields.hpp"
 
 namespace ctxmap::eval {
 
@@ -21,17 +22,6 @@ namespace {
 
 constexpr double kDeg = 180.0 / std::numbers::pi;
 
-std::vector<std::string_view> split_whitespace(std::string_view line) {
-  std::vector<std::string_view> out;
-  std::size_t i = 0;
-  while (i < line.size()) {
-    while (i < line.size() && std::isspace(static_cast<unsigned char>(line[i]))) ++i;
-    const std::size_t start = i;
-    while (i < line.size() && !std::isspace(static_cast<unsigned char>(line[i]))) ++i;
-    if (i > start) out.push_back(line.substr(start, i - start));
-  }
-  return out;
-}
 
 struct MeanStd {
   double mean = 0.0, std = 0.0;
@@ -79,18 +69,7 @@ std::vector<Relation> read_relations(const std::filesystem::path& path, double t
   const std::string file = path.string();
   const std::string text = io::read_file(path);
   std::vector<Relation> out;
-  std::size_t start = 0;
-  int line_no = 0;
-  while (start < text.size()) {
-    std::size_t end = text.find('\n', start);
-    if (end == std::string::npos) end = text.size();
-    std::string_view line(text.data() + start, end - start);
-    start = end + 1;
-    ++line_no;
-    if (const auto hash = line.find('#'); hash != std::string_view::npos)
-      line = line.substr(0, hash);
-    const auto tokens = split_whitespace(line);
-    if (tokens.empty()) continue;
+  io::for_each_token_line(text, [&](int line_no, const std::vector<std::string_view>& tokens) {
     if (tokens.size() != 8)
       throw core::Error(
           fmt::format("expected 8 fields 't1 t2 dx dy dz roll pitch yaw', found {}", tokens.size()),
@@ -100,12 +79,12 @@ std::vector<Relation> read_relations(const std::filesystem::path& path, double t
       const auto d = io::parse_double(tokens[k]);
       if (!d || !std::isfinite(*d))
         throw core::Error(
-            fmt::format("expected a finite number, got '{}'", std::string(tokens[k].substr(0, 40))),
+            "expected a finite number, got " + io::quoted_token(tokens[k]),
             {file, line_no, names[k]});
       v[k] = *d;
     }
     out.push_back({v[0] - time_offset, v[1] - time_offset, {v[2], v[3], v[7]}});
-  }
+  });
   return out;
 }
 

@@ -12,33 +12,14 @@
 #include "ctxmap/core/error.hpp"
 #include "ctxmap/io/atomic_write.hpp"
 #include "ctxmap/io/csv.hpp"
+#include "ctxmap/io/text_fields.hpp"
 
 namespace ctxmap::io {
 
 namespace {
 
-std::vector<std::string_view> split_whitespace(std::string_view line) {
-  std::vector<std::string_view> out;
-  std::size_t i = 0;
-  while (i < line.size()) {
-    while (i < line.size() && std::isspace(static_cast<unsigned char>(line[i]))) ++i;
-    const std::size_t start = i;
-    while (i < line.size() && !std::isspace(static_cast<unsigned char>(line[i]))) ++i;
-    if (i > start) out.push_back(line.substr(start, i - start));
-  }
-  return out;
-}
 
 // Keeps a corrupted (possibly binary) token from flooding the terminal.
-std::string shown(std::string_view text) {
-  std::string out = "'";
-  for (std::size_t i = 0; i < text.size() && i < 40; ++i) {
-    const auto c = static_cast<unsigned char>(text[i]);
-    out += (c >= 0x20 && c < 0x7f) ? std::string(1, static_cast<char>(c))
-                                   : fmt::format("\\x{:02x}", c);
-  }
-  return out + (text.size() > 40 ? "...'" : "'");
-}
 
 // The fields of one laser record, consumed front to back, so every error can name the field by
 // its role in the record ("FLASER.range[42]") rather than by a column number nobody counts.
@@ -66,18 +47,18 @@ class Fields {
   double number(std::size_t i, const std::string& field) const {
     const std::string_view t = token(i, field);
     const auto v = parse_double(t);
-    if (!v) fail(field, "expected a number, got " + shown(t));
+    if (!v) fail(field, "expected a number, got " + quoted_token(t));
     return *v;
   }
   double finite(std::size_t i, const std::string& field) const {
     const double v = number(i, field);
-    if (!std::isfinite(v)) fail(field, "must be a finite number, got " + shown(tokens_[i]));
+    if (!std::isfinite(v)) fail(field, "must be a finite number, got " + quoted_token(tokens_[i]));
     return v;
   }
   int count(std::size_t i, const std::string& field) const {
     const std::string_view t = token(i, field);
     const auto v = parse_int(t);
-    if (!v) fail(field, "expected a count, got " + shown(t));
+    if (!v) fail(field, "expected a count, got " + quoted_token(t));
     // A garbage count would otherwise make us reserve gigabytes before noticing the mismatch.
     if (*v < 0 || static_cast<std::size_t>(*v) > tokens_.size())
       fail(field, fmt::format("count {} does not fit a line of {} fields", *v, tokens_.size()));
@@ -87,7 +68,7 @@ class Fields {
     const double v = number(i, field);
     // NaN/inf keep their meaning (dropout / no return) as in core::Scan; a negative distance is
     // corruption, not a reading.
-    if (v < 0.0) fail(field, "a range cannot be negative, got " + shown(tokens_[i]));
+    if (v < 0.0) fail(field, "a range cannot be negative, got " + quoted_token(tokens_[i]));
     return static_cast<float>(v);
   }
   core::Pose2 pose(std::size_t i, const std::string& prefix) const {

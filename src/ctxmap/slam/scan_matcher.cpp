@@ -7,6 +7,36 @@
 namespace ctxmap::slam {
 namespace {
 
+// The Gauss-Newton normal equations of sum_i (1 - M(T(pose) p_i))^2 at a pose.
+struct NormalEquations {
+  Eigen::Matrix3d h = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d g = Eigen::Vector3d::Zero();
+  double cost = 0.0;     // over all points
+  double sum_r2 = 0.0;   // over the points inside the mapped area
+  int informative = 0;   // points inside the mapped area
+};
+
+NormalEquations normal_equations(const LikelihoodField& field, const std::vector<core::Vec2>& points,
+                                 const core::Pose2& pose) {
+  NormalEquations n;
+  const double c = std::cos(pose.theta), s = std::sin(pose.theta);
+  for (const core::Vec2& p : points) {
+    const core::Vec2 w(pose.x + c * p.x() - s * p.y(), pose.y + s * p.x() + c * p.y());
+    core::Vec2 grad;
+    const double m = field.value_and_gradient(w, grad);
+    const double r = 1.0 - m;
+    n.cost += r * r;
+    if (grad.squaredNorm() == 0.0) continue;  // outside the mapped area: no information
+    const double dth = grad.x() * (-s * p.x() - c * p.y()) + grad.y() * (c * p.x() - s * p.y());
+    const Eigen::Vector3d j(grad.x(), grad.y(), dth);
+    n.h += j * j.transpose();
+    n.g += j * r;
+    n.sum_r2 += r * r;
+    ++n.informative;
+  }
+  return n;
+}
+
 // Gauss-Newton on sum_i (1 - M(T(pose) p_i))^2, as Hector SLAM does on its occupancy maps, made
 // monotonic: a step that raises the cost is taken back and retried at half length, so more
 // iterations can never walk away from a good solution.
@@ -17,21 +47,10 @@ core::Pose2 refine(const LikelihoodField& field, const std::vector<core::Vec2>& 
   Eigen::Vector3d best_delta = Eigen::Vector3d::Zero();
   double shrink = 1.0;
   for (int it = 0; it <= iterations; ++it) {
-    Eigen::Matrix3d h = Eigen::Matrix3d::Zero();
-    Eigen::Vector3d g = Eigen::Vector3d::Zero();
-    double cost = 0;
-    const double c = std::cos(pose.theta), s = std::sin(pose.theta);
-    for (const core::Vec2& p : points) {
-      const core::Vec2 w(pose.x + c * p.x() - s * p.y(), pose.y + s * p.x() + c * p.y());
-      core::Vec2 grad;
-      const double m = field.value_and_gradient(w, grad);
-      cost += (1.0 - m) * (1.0 - m);
-      if (grad.squaredNorm() == 0.0) continue;  // outside the mapped area: no information
-      const double dth = grad.x() * (-s * p.x() - c * p.y()) + grad.y() * (c * p.x() - s * p.y());
-      const Eigen::Vector3d j(grad.x(), grad.y(), dth);
-      h += j * j.transpose();
-      g += j * (1.0 - m);
-    }
+    const NormalEquations n = normal_equations(field, points, pose);
+    const double cost = n.cost;
+    const Eigen::Matrix3d& h = n.h;
+    const Eigen::Vector3d& g = n.g;
     Eigen::Vector3d delta;
     if (cost < best_cost) {
       best_cost = cost;
@@ -69,23 +88,9 @@ double mean_value(const LikelihoodField& field, const std::vector<core::Vec2>& p
 // Gauss-Newton Hessian (the improved proposal of Grisetti et al. samples from it).
 Eigen::Matrix3d covariance(const LikelihoodField& field, const std::vector<core::Vec2>& points,
                            const core::Pose2& pose) {
-  Eigen::Matrix3d h = Eigen::Matrix3d::Zero();
-  double sum_r2 = 0;
-  int n = 0;
-  const double c = std::cos(pose.theta), s = std::sin(pose.theta);
-  for (const core::Vec2& p : points) {
-    const core::Vec2 w(pose.x + c * p.x() - s * p.y(), pose.y + s * p.x() + c * p.y());
-    core::Vec2 grad;
-    const double m = field.value_and_gradient(w, grad);
-    if (grad.squaredNorm() == 0.0) continue;
-    const double dth = grad.x() * (-s * p.x() - c * p.y()) + grad.y() * (c * p.x() - s * p.y());
-    const Eigen::Vector3d j(grad.x(), grad.y(), dth);
-    h += j * j.transpose();
-    sum_r2 += (1 - m) * (1 - m);
-    ++n;
-  }
-  if (n < 4 || h.determinant() < 1e-12) return Eigen::Matrix3d::Identity() * 1e-4;
-  return h.inverse() * (sum_r2 / (n - 3));
+  const NormalEquations n = normal_equations(field, points, pose);
+  if (n.informative < 4 || n.h.determinant() < 1e-12) return Eigen::Matrix3d::Identity() * 1e-4;
+  return n.h.inverse() * (n.sum_r2 / (n.informative - 3));
 }
 
 }  // namespace
