@@ -1,0 +1,1 @@
+#include "ctxmap/association/observation.hpp"

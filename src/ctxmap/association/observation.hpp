@@ -1,0 +1,37 @@
+#pragma once
+// One mask of one keyframe turned into geometry: the kept laser points inside it, in the map frame,
+// and their footprint (occupied cells at map resolution).
+
+#include <cstdint>
+#include <vector>
+
+#include "ctxmap/core/geometry.hpp"
+
+namespace ctxmap::association {
+
+// Cells of the map grid, as keys (see cell_key); sorted and unique.
+using Footprint = std::vector<std::int64_t>;
+
+inline std::int64_t cell_key(int cx, int cy) {
+  return (static_cast<std::int64_t>(cx) << 32) | static_cast<std::uint32_t>(cy);
+}
+inline int cell_x(std::int64_t key) { return static_cast<int>(key >> 32); }
+inline int cell_y(std::int64_t key) { return static_cast<int>(static_cast<std::uint32_t>(key & 0xffffffff)); }
+
+struct Observation {
+  int id = 0;     // position in the observation list
+  int frame = 0;  // frame index (recording)
+  int mask = 0;   // mask index within that frame
+  std::vector<core::Vec2> points;  // kept laser points inside the mask, map frame
+  Footprint footprint;
+  int gt_instance = -1;  // majority ground-truth instance of its points (-1 unknown, 0 structure)
+};
+
+struct Cluster {
+  int id = 0;
+  std::vector<int> observations;  // ids into the observation list
+  Footprint footprint;            // union of the members'
+  int gt_instance = -1;           // majority ground-truth instance over the members' points
+};
+
+}  // namespace ctxmap::association

@@ -1,0 +1,1 @@
+#include "ctxmap/perception/laser_points.hpp"
