@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <set>
+
 #include "ctxmap/core/error.hpp"
 #include "ctxmap/sim/prefabs.hpp"
 #include "ctxmap/sim/world.hpp"
@@ -49,6 +52,15 @@ TEST(Scene, DemoHallHasTheRequiredVariety) {
   }
   EXPECT_TRUE(floor_pallet);
   EXPECT_TRUE(carried_pallet);
+}
+
+TEST(Scene, EveryShippedSceneLoadsAndBuilds) {
+  for (const auto& entry : std::filesystem::directory_iterator(CTXMAP_SOURCE_DIR "/scenes")) {
+    if (entry.path().extension() != ".yaml") continue;
+    const Scene s = load_scene(entry.path().string());
+    const World world(s);
+    EXPECT_EQ(world.objects().size(), s.objects.size()) << entry.path();
+  }
 }
 
 TEST(Scene, ErrorsNameFileLineAndField) {
