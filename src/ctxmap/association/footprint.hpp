@@ -1,0 +1,24 @@
+#pragma once
+// Footprints: the map cells an observation covers, and the set operations association needs.
+
+#include <vector>
+
+#include "ctxmap/association/observation.hpp"
+#include "ctxmap/core/geometry.hpp"
+
+namespace ctxmap::association {
+
+// Cells (floor(x / resolution), floor(y / resolution)) containing the points, each grown by a
+// square of dilation_cells on every side, so two scans of the same surface a few centimetres apart
+// still overlap. Non-finite points are skipped. Throws core::Error when resolution <= 0 or
+// dilation_cells < 0.
+Footprint make_footprint(const std::vector<core::Vec2>& points, double resolution,
+                         int dilation_cells);
+
+// |a ∩ b| / |a ∪ b|; 0 when both are empty. Linear merge of the sorted keys, no allocation.
+double footprint_iou(const Footprint& a, const Footprint& b);
+
+// Sorted, unique union.
+Footprint footprint_union(const Footprint& a, const Footprint& b);
+
+}  // namespace ctxmap::association
