@@ -89,6 +89,10 @@ std::vector<Cluster> cluster_observations(std::vector<Observation>& observations
 
   // Cell -> observations covering it: the only candidates worth an IoU are those sharing a cell.
   std::unordered_map<std::int64_t, std::vector<int>> index;
+  std::size_t total_cells = 0;
+  for (int i : active) total_cells += observations[i].footprint.size();
+  // Sized up front: rehashing a table of this many lists dominated the cost at large N.
+  index.reserve(total_cells);
   for (int i : active)
     for (std::int64_t key : observations[i].footprint) index[key].push_back(i);
 
