@@ -1,0 +1,238 @@
+#include "ctxmap/perception/graph_segmenter.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <numbers>
+#include <numeric>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/ximgproc/segmentation.hpp>
+#include <tuple>
+
+#include "ctxmap/core/error.hpp"
+
+namespace ctxmap::perception {
+
+namespace {
+
+// Lab distance that maps to contrast 0.5 in the score (a clearly visible colour difference).
+constexpr double kContrastHalf = 20.0;
+// Passes over the adjacency edges: a merge can bring a region's mean within reach of a neighbour
+// rejected earlier; a few passes catch that without an unbounded loop.
+constexpr int kMergePasses = 4;
+
+struct Region {
+  std::array<double, 3> sum{};  // Lab
+  double count = 0;
+  std::array<double, 3> mean() const { return {sum[0] / count, sum[1] / count, sum[2] / count}; }
+};
+
+double lab_distance(const std::array<double, 3>& a, const std::array<double, 3>& b) {
+  return std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
+                   (a[2] - b[2]) * (a[2] - b[2]));
+}
+
+int find(std::vector<int>& parent, int i) {
+  while (parent[i] != i) {
+    parent[i] = parent[parent[i]];
+    i = parent[i];
+  }
+  return i;
+}
+
+std::uint64_t edge_key(int a, int b) {
+  if (a > b) std::swap(a, b);
+  return (static_cast<std::uint64_t>(a) << 32) | static_cast<std::uint32_t>(b);
+}
+
+// Label pairs of 4-neighbours with differing labels, with how many pixel pairs they share.
+std::vector<std::pair<std::uint64_t, int>> adjacency(const cv::Mat& labels) {
+  std::vector<std::uint64_t> keys;
+  for (int y = 0; y < labels.rows; ++y) {
+    const int* row = labels.ptr<int>(y);
+    const int* below = y + 1 < labels.rows ? labels.ptr<int>(y + 1) : nullptr;
+    for (int x = 0; x < labels.cols; ++x) {
+      if (x + 1 < labels.cols && row[x] != row[x + 1]) keys.push_back(edge_key(row[x], row[x + 1]));
+      if (below && row[x] != below[x]) keys.push_back(edge_key(row[x], below[x]));
+    }
+  }
+  // Sorting (rather than a hash map) keeps the order, and with it the merging, deterministic.
+  std::sort(keys.begin(), keys.end());
+  std::vector<std::pair<std::uint64_t, int>> out;
+  for (std::size_t i = 0; i < keys.size();) {
+    std::size_t j = i;
+    while (j < keys.size() && keys[j] == keys[i]) ++j;
+    out.emplace_back(keys[i], static_cast<int>(j - i));
+    i = j;
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<Mask> GraphSegmenter::segment(const cv::Mat& bgr_image, const cv::Mat& /*gt*/) const {
+  if (bgr_image.empty()) throw core::Error("graph segmenter: the image is empty");
+  if (bgr_image.type() != CV_8UC3)
+    throw core::Error("graph segmenter: expected an 8-bit BGR image (8UC3)");
+  const SegmenterConfig& c = config_;
+  const int w = bgr_image.cols;
+  const int h = bgr_image.rows;
+
+  cv::Mat labels;
+  {
+    auto gs = cv::ximgproc::segmentation::createGraphSegmentation(
+        c.graph_sigma, static_cast<float>(c.graph_k), c.graph_min_size);
+    gs->processImage(bgr_image, labels);
+  }
+  double max_label = 0;
+  cv::minMaxLoc(labels, nullptr, &max_label);
+  const int n = static_cast<int>(max_label) + 1;
+
+  cv::Mat lab;
+  bgr_image.convertTo(lab, CV_32FC3, 1.0 / 255.0);  // float Lab: L 0..100, not squeezed to 8 bit
+  cv::cvtColor(lab, lab, cv::COLOR_BGR2Lab);
+
+  std::vector<Region> regions(n);
+  for (int y = 0; y < h; ++y) {
+    const int* l = labels.ptr<int>(y);
+    const cv::Vec3f* p = lab.ptr<cv::Vec3f>(y);
+    for (int x = 0; x < w; ++x) {
+      Region& r = regions[l[x]];
+      for (int k = 0; k < 3; ++k) r.sum[k] += p[x][k];
+      r.count += 1;
+    }
+  }
+
+  // Greedy merging, most similar pairs first.
+  std::vector<int> parent(n);
+  std::iota(parent.begin(), parent.end(), 0);
+  {
+    std::vector<std::tuple<double, std::uint64_t>> edges;
+    for (const auto& [key, len] : adjacency(labels)) {
+      const int a = static_cast<int>(key >> 32);
+      const int b = static_cast<int>(key & 0xffffffffu);
+      edges.emplace_back(lab_distance(regions[a].mean(), regions[b].mean()), key);
+    }
+    std::sort(edges.begin(), edges.end());
+    for (int pass = 0; pass < kMergePasses; ++pass) {
+      bool merged = false;
+      for (const auto& [d0, key] : edges) {
+        int a = find(parent, static_cast<int>(key >> 32));
+        int b = find(parent, static_cast<int>(key & 0xffffffffu));
+        if (a == b) continue;
+        if (lab_distance(regions[a].mean(), regions[b].mean()) > c.merge_color_distance) continue;
+        if (a > b) std::swap(a, b);  // lowest id becomes the root: deterministic
+        parent[b] = a;
+        for (int k = 0; k < 3; ++k) regions[a].sum[k] += regions[b].sum[k];
+        regions[a].count += regions[b].count;
+        merged = true;
+      }
+      if (!merged) break;
+    }
+  }
+
+  // Compact final labels.
+  std::vector<int> final_id(n, -1);
+  int m = 0;
+  for (int i = 0; i < n; ++i) {
+    const int r = find(parent, i);
+    if (final_id[r] < 0) final_id[r] = m++;
+    final_id[i] = final_id[r];
+  }
+  for (int y = 0; y < h; ++y) {
+    int* l = labels.ptr<int>(y);
+    for (int x = 0; x < w; ++x) l[x] = final_id[l[x]];
+  }
+  std::vector<Region> merged(m);
+  for (int i = 0; i < n; ++i) {
+    if (find(parent, i) != i) continue;
+    merged[final_id[i]] = regions[i];
+  }
+
+  // Per final region: area, outline pixels (a 4-neighbour differs or lies outside) and how many
+  // of those lie on the image border.
+  std::vector<int> area(m, 0), outline(m, 0), on_border(m, 0);
+  for (int y = 0; y < h; ++y) {
+    const int* l = labels.ptr<int>(y);
+    const int* up = y > 0 ? labels.ptr<int>(y - 1) : nullptr;
+    const int* down = y + 1 < h ? labels.ptr<int>(y + 1) : nullptr;
+    for (int x = 0; x < w; ++x) {
+      const int id = l[x];
+      ++area[id];
+      const bool border = x == 0 || y == 0 || x == w - 1 || y == h - 1;
+      if (border) {
+        ++outline[id];
+        ++on_border[id];
+      } else if (l[x - 1] != id || l[x + 1] != id || up[x] != id || down[x] != id) {
+        ++outline[id];
+      }
+    }
+  }
+  // Contrast: boundary-length-weighted mean colour distance to the neighbours.
+  std::vector<double> contrast_sum(m, 0.0), contrast_len(m, 0.0);
+  for (const auto& [key, len] : adjacency(labels)) {
+    const int a = static_cast<int>(key >> 32);
+    const int b = static_cast<int>(key & 0xffffffffu);
+    const double d = lab_distance(merged[a].mean(), merged[b].mean());
+    contrast_sum[a] += d * len;
+    contrast_sum[b] += d * len;
+    contrast_len[a] += len;
+    contrast_len[b] += len;
+  }
+
+  const double max_area = c.max_area_fraction * static_cast<double>(w) * h;
+  const cv::Mat kernel =
+      c.close_radius > 0 ? cv::getStructuringElement(
+                               cv::MORPH_ELLIPSE, {2 * c.close_radius + 1, 2 * c.close_radius + 1})
+                         : cv::Mat();
+  std::vector<Mask> masks;
+  std::vector<cv::Rect> boxes(m);
+  {
+    std::vector<int> x0(m, w), y0(m, h), x1(m, -1), y1(m, -1);
+    for (int y = 0; y < h; ++y) {
+      const int* l = labels.ptr<int>(y);
+      for (int x = 0; x < w; ++x) {
+        const int id = l[x];
+        x0[id] = std::min(x0[id], x);
+        x1[id] = std::max(x1[id], x);
+        y0[id] = std::min(y0[id], y);
+        y1[id] = std::max(y1[id], y);
+      }
+    }
+    for (int i = 0; i < m; ++i)
+      boxes[i] = cv::Rect(x0[i], y0[i], x1[i] - x0[i] + 1, y1[i] - y0[i] + 1);
+  }
+  for (int i = 0; i < m; ++i) {
+    if (area[i] < c.min_area || area[i] > max_area) continue;
+    if (outline[i] > 0 && on_border[i] > c.max_border_fraction * outline[i]) continue;
+
+    // Work in the box grown by the closing radius: closing can only add pixels within it.
+    const cv::Rect roi = (boxes[i] + cv::Size(2 * c.close_radius, 2 * c.close_radius) -
+                          cv::Point(c.close_radius, c.close_radius)) &
+                         cv::Rect(0, 0, w, h);
+    cv::Mat local;
+    cv::compare(labels(roi), i, local, cv::CMP_EQ);
+    if (!kernel.empty()) cv::morphologyEx(local, local, cv::MORPH_CLOSE, kernel);
+    const int a = cv::countNonZero(local);
+    if (a < c.min_area) continue;
+
+    Mask mask;
+    mask.bitmap = cv::Mat::zeros(h, w, CV_8UC1);
+    local.copyTo(mask.bitmap(roi));
+    mask.box = cv::boundingRect(local) + roi.tl();
+    mask.area = a;
+    const double compact =
+        std::min(1.0, 4.0 * std::numbers::pi * area[i] / (double(outline[i]) * outline[i]));
+    const double d = contrast_len[i] > 0 ? contrast_sum[i] / contrast_len[i] : 0.0;
+    mask.score = 0.5 * compact + 0.5 * d / (d + kContrastHalf);
+    masks.push_back(std::move(mask));
+  }
+  std::stable_sort(masks.begin(), masks.end(), [](const Mask& a, const Mask& b) {
+    if (a.score != b.score) return a.score > b.score;
+    return std::tie(a.box.y, a.box.x) < std::tie(b.box.y, b.box.x);
+  });
+  return masks;
+}
+
+}  // namespace ctxmap::perception
