@@ -11,5 +11,6 @@ void register_check(CLI::App& app);
 void register_overview(CLI::App& app);
 void register_slam(CLI::App& app);
 void register_trajectory_eval(CLI::App& app);
+void register_perception(CLI::App& app);
 
 }  // namespace ctxmap::app

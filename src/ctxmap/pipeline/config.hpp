@@ -5,6 +5,7 @@
 #include <string>
 
 #include "ctxmap/core/config_fields.hpp"
+#include "ctxmap/pipeline/perception_stage.hpp"
 #include "ctxmap/sim/recorder_config.hpp"
 #include "ctxmap/slam/occupancy_grid.hpp"
 #include "ctxmap/slam/slam_config.hpp"
@@ -15,6 +16,8 @@ struct PipelineConfig {
   sim::RecorderConfig simulate;
   slam::SlamConfig slam;
   slam::OccupancyGridConfig map;
+  PerceptionConfig perception;
+  AssociationConfig association;
 };
 
 template <class V>
@@ -22,6 +25,8 @@ void visit_fields(V& v, PipelineConfig& c) {
   v.section("simulate", c.simulate, "the built-in recorder (ctxmap simulate)");
   v.section("slam", c.slam, "geometric mapping: particle-filter SLAM");
   v.section("map", c.map, "the occupancy grid and point map built from the final poses");
+  v.section("perception", c.perception, "keyframes, segmentation, point-to-pixel projection");
+  v.section("association", c.association, "instance clustering of the masks' footprints");
 }
 
 // Reads a config file; keys not given keep their defaults, unknown keys are an error.

@@ -1,0 +1,80 @@
+#pragma once
+// Stages 2 and 3 of the pipeline: keyframes, instance masks, point-to-pixel projection with the
+// overlap filter and per-mask observations (`segment`), then instance clustering (`cluster`).
+// Run-directory artifacts (format_version 1):
+//   keyframes.csv                  keyframes with their map poses (poses.csv columns)
+//   masks/NNNNNN.json              masks of keyframe NNNNNN (RLE, box, area, score)
+//   correspondences/NNNNNN.csv     laser,beam,u,v,depth,kept,mask (mask index or -1)
+//   observations.json              per mask: frame, mask, kept laser points in the map frame
+//   clusters.json                  clusters: members (frame, mask), footprint size, centroid
+//   perception_metrics.json        stage metrics against ground truth (when the recording has it)
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "ctxmap/association/clustering.hpp"
+#include "ctxmap/association/cluster_metrics.hpp"
+#include "ctxmap/association/observation.hpp"
+#include "ctxmap/core/trajectory.hpp"
+#include "ctxmap/io/recording.hpp"
+#include "ctxmap/perception/keyframes.hpp"
+#include "ctxmap/perception/projection.hpp"
+#include "ctxmap/perception/segmenter.hpp"
+
+namespace ctxmap::pipeline {
+
+struct PerceptionConfig {
+  perception::KeyframeConfig keyframes;
+  perception::ProjectionConfig projection;
+  perception::SegmenterConfig segmentation;
+};
+
+template <class V>
+void visit_fields(V& v, PerceptionConfig& c) {
+  v.section("keyframes", c.keyframes, "frame selection by motion");
+  v.section("projection", c.projection, "laser points into the image, overlap filter");
+  v.section("segmentation", c.segmentation, "class-agnostic instance masks");
+}
+
+struct AssociationConfig {
+  std::string backend = "iou";  // iou | oracle
+  association::ClusteringConfig clustering;
+};
+
+template <class V>
+void visit_fields(V& v, AssociationConfig& c) {
+  v.choice("backend", c.backend, {"iou", "oracle"},
+           "iou: footprint IoU clustering; oracle: group by ground-truth instance");
+  visit_fields(v, c.clustering);
+}
+
+struct SegmentStageSummary {
+  int keyframes = 0;
+  int masks = 0;
+  int observations = 0;
+  // Against ground truth, when the recording has it.
+  std::optional<double> mask_quality;  // mean best IoU over visible instances
+  std::optional<double> correspondence_before, correspondence_after;  // overlap filter off / on
+  double wall_s = 0.0;
+};
+
+struct ClusterStageSummary {
+  int observations = 0;
+  int clusters = 0;
+  std::optional<association::ClusterMetrics> metrics;
+  double wall_s = 0.0;
+};
+
+// poses: one per recording frame (row order), map frame.
+SegmentStageSummary run_segment_stage(const io::Recording& recording, const core::Trajectory& poses,
+                                      const PerceptionConfig& config, const std::filesystem::path& run);
+// Reads run/observations.json, writes run/clusters.json (and metrics when labels are known).
+ClusterStageSummary run_cluster_stage(const AssociationConfig& config, const std::filesystem::path& run);
+
+void write_observations(const std::filesystem::path& path,
+                        const std::vector<association::Observation>& observations);
+std::vector<association::Observation> read_observations(const std::filesystem::path& path);
+
+}  // namespace ctxmap::pipeline
