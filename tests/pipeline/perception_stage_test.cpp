@@ -1,0 +1,72 @@
+// Segment and cluster stages on the demo hall with the oracles for poses and masks: artifacts on
+// disk, and what the clustering keeps right even when its grouping is incomplete.
+#include "ctxmap/pipeline/perception_stage.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include "ctxmap/perception/mask_io.hpp"
+#include "demo_recording.hpp"
+
+namespace ctxmap::pipeline {
+namespace {
+
+namespace fs = std::filesystem;
+
+TEST(PerceptionStage, OracleMasksAndPosesGivePureClusters) {
+  const io::Recording rec = io::Recording::open(ctxmap::testing::demo_recording());
+  core::Trajectory poses;
+  for (std::size_t i = 0; i < rec.frames().size(); ++i)
+    poses.push_back({rec.frames()[i].index, rec.frames()[i].stamp_ns, rec.ground_truth()->poses[i]});
+  PerceptionConfig pc;
+  pc.segmentation.backend = "oracle";
+  std::random_device rd;
+  const fs::path run = fs::temp_directory_path() / ("ctxmap-perception-" + std::to_string(rd()));
+  const SegmentStageSummary s = run_segment_stage(rec, poses, pc, run);
+  EXPECT_GE(s.keyframes, 60);
+  EXPECT_LE(s.keyframes, 100);
+  ASSERT_TRUE(s.mask_quality.has_value());
+  EXPECT_DOUBLE_EQ(*s.mask_quality, 1.0);
+  EXPECT_GE(*s.correspondence_after, *s.correspondence_before);
+  for (const char* f : {"keyframes.csv", "observations.json", "perception_metrics.json"})
+    EXPECT_TRUE(fs::exists(run / f)) << f;
+  const auto observations = read_observations(run / "observations.json");
+  EXPECT_EQ(static_cast<int>(observations.size()), s.observations);
+  const auto first_masks = perception::read_frame_masks(run / "masks" / "000000.json");
+  EXPECT_FALSE(first_masks.masks.empty());
+
+  AssociationConfig ac;
+  const ClusterStageSummary c = run_cluster_stage(ac, run);
+  ASSERT_TRUE(c.metrics.has_value());
+  EXPECT_GE(c.metrics->purity, 0.98);
+  EXPECT_EQ(c.metrics->instances_recovered, c.metrics->true_instances);
+  EXPECT_TRUE(fs::exists(run / "clusters.json"));
+  // The oracle clustering is exact by construction: one cluster per instance.
+  ac.backend = "oracle";
+  const ClusterStageSummary o = run_cluster_stage(ac, run);
+  EXPECT_EQ(o.clusters, o.metrics->true_instances);
+  EXPECT_DOUBLE_EQ(o.metrics->purity, 1.0);
+  fs::remove_all(run);
+}
+
+TEST(PerceptionStage, MalformedObservationsNameTheFile) {
+  std::random_device rd;
+  const fs::path run = fs::temp_directory_path() / ("ctxmap-obs-" + std::to_string(rd()));
+  fs::create_directories(run);
+  std::ofstream(run / "observations.json") << "{\"format\": \"ctxmap-observations\", \"format_version\": 1, "
+                                              "\"observations\": [{\"id\": 0}]}";
+  try {
+    read_observations(run / "observations.json");
+    ADD_FAILURE() << "no error";
+  } catch (const core::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("observations.json"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("observations[0]"), std::string::npos) << e.what();
+  }
+  fs::remove_all(run);
+}
+
+}  // namespace
+}  // namespace ctxmap::pipeline
