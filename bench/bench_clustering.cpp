@@ -60,6 +60,7 @@ void BM_ClusterObservations(benchmark::State& state) {
 }
 BENCHMARK(BM_ClusterObservations)
     ->Arg(1000)
+    ->Arg(3000)
     ->Arg(10000)
     ->Unit(benchmark::kMillisecond)
     ->Complexity(benchmark::oN);

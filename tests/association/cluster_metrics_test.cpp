@@ -7,9 +7,11 @@
 namespace ctxmap::association {
 namespace {
 
+// Observation `id` from frame `id`, so each one is a separate sighting.
 Observation obs(int id, int gt, int points) {
   Observation o;
   o.id = id;
+  o.frame = id;
   o.gt_instance = gt;
   o.points.assign(static_cast<std::size_t>(points), core::Vec2(0, 0));
   return o;
@@ -40,6 +42,21 @@ TEST(ClusterMetrics, HandMadeCase) {
   EXPECT_EQ(m.instances_recovered, 2);
   EXPECT_EQ(m.instances_seen_twice, 2);
   EXPECT_EQ(m.instances_exactly_one_cluster, 1);  // only instance 2
+}
+
+TEST(ClusterMetrics, SeenTwiceCountsFramesOfClusteredObservations) {
+  // Instance 1: two masks of frame 0 in one cluster, and a too-small sighting in frame 1 in no
+  // cluster: seen in one frame only as far as clustering goes. Instance 2: frames 2 and 3, one
+  // cluster, plus a small unclustered one, which does not spoil "exactly one cluster".
+  std::vector<Observation> observations = {obs(0, 1, 10), obs(1, 1, 10), obs(2, 1, 2),
+                                           obs(3, 2, 10), obs(4, 2, 10), obs(5, 2, 2)};
+  observations[1].frame = 0;
+  observations[2].frame = 1;
+  const ClusterMetrics m =
+      cluster_metrics({cluster(1, {0, 1}), cluster(2, {3, 4})}, observations);
+  EXPECT_EQ(m.instances_seen_twice, 1);
+  EXPECT_EQ(m.instances_exactly_one_cluster, 1);
+  EXPECT_DOUBLE_EQ(m.completeness, (2.0 / 3.0 + 2.0 / 3.0) / 2.0);
 }
 
 TEST(ClusterMetrics, PerfectClustering) {

@@ -3,9 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <random>
 
 #include "ctxmap/association/footprint.hpp"
+#include "ctxmap/association/stray_points.hpp"
 #include "ctxmap/core/config_fields.hpp"
 
 namespace ctxmap::association {
@@ -17,6 +19,7 @@ ClusteringConfig unit_config() {
   c.resolution = 1.0;
   c.dilation_cells = 0;
   c.min_points = 1;
+  c.stray_gap = 0.0;  // points 1 m apart here: every one would be a group of its own
   return c;
 }
 
@@ -54,10 +57,130 @@ TEST(Clustering, ThresholdIsStrict) {
   // B (3 cells) inside A (10 cells): IoU exactly 3/10.
   std::vector<Observation> obs = {rect_obs(0, 0, 10), rect_obs(1, 0, 3)};
   auto config = unit_config();
+  config.merge_overlap = 1.0;  // the pairwise step alone
   EXPECT_EQ(cluster_observations(obs, config).size(), 2u);
   EXPECT_DOUBLE_EQ(footprint_iou(obs[0].footprint, obs[1].footprint), 0.3);
   config.iou_threshold = 0.29;
   EXPECT_EQ(cluster_observations(obs, config).size(), 1u);
+}
+
+// An object seen piece by piece: three views along one wall, each 4 cells long and sharing one
+// cell with the next (IoU 1/7, below 0.3), and a 2-cell fragment with one cell in the third view
+// (IoU 1/5). The merge step compares shared cells with the smaller region, smallest first.
+TEST(Clustering, MergeStepJoinsFragmentsOfOneObject) {
+  std::vector<Observation> obs = {rect_obs(0, 0, 4), rect_obs(1, 3, 4), rect_obs(2, 6, 4),
+                                  rect_obs(3, 9, 2), rect_obs(4, 30, 4)};
+  auto config = unit_config();
+  config.merge_overlap = 1.0;
+  EXPECT_EQ(cluster_observations(obs, config).size(), 5u);
+  // The fragment shares 1/2 with view 2: not strictly above the default 0.5.
+  config.merge_overlap = 0.5;
+  EXPECT_EQ(cluster_observations(obs, config).size(), 5u);
+  config.merge_overlap = 0.45;
+  EXPECT_EQ(members(cluster_observations(obs, config)),
+            (std::vector<std::vector<int>>{{0}, {1}, {2, 3}, {4}}));
+  // Views 0 and 1 share 1/4; then {0, 1} (7 cells) and {2, 3} (5 cells) share 1/5.
+  config.merge_overlap = 0.2;
+  EXPECT_EQ(members(cluster_observations(obs, config)),
+            (std::vector<std::vector<int>>{{0, 1}, {2, 3}, {4}}));
+  config.merge_overlap = 0.15;
+  EXPECT_EQ(members(cluster_observations(obs, config)),
+            (std::vector<std::vector<int>>{{0, 1, 2, 3}, {4}}));
+}
+
+// Front and back face of a 3-cell-deep box, seen from either side: no cell in common, but the
+// region behind each face (occluded_depth) holds the other.
+TEST(Clustering, RegionsBehindFacesJoinOppositeViews) {
+  Observation front = rect_obs(0, 0, 5), back = rect_obs(1, 0, 5);
+  for (auto& p : back.points) p.y() += 3.0;  // cells y = 3
+  front.viewpoint = core::Vec2(2.5, -10.0);  // looking +y at y = 0
+  back.viewpoint = core::Vec2(2.5, 13.0);    // looking -y at y = 3
+  std::vector<Observation> obs = {front, back};
+  auto config = unit_config();
+  config.occluded_depth = 0.0;
+  EXPECT_EQ(cluster_observations(obs, config).size(), 2u);
+  config.occluded_depth = 3.0;
+  const auto joined = cluster_observations(obs, config);
+  ASSERT_EQ(joined.size(), 1u);
+  // The cluster's footprint is what was seen, not the regions.
+  EXPECT_EQ(joined[0].footprint.size(), 10u);
+  // A second box 5 cells further back is beyond the reach of the first one's region.
+  Observation far = back;
+  far.id = 2;
+  for (auto& p : far.points) p.y() += 5.0;
+  obs = {front, far};
+  EXPECT_EQ(cluster_observations(obs, config).size(), 2u);
+}
+
+// A rack seen from two sides: its front (cells x 0..39, y 0) and its side (x 39, y 1..19) share
+// one corner cell, far too little for the overlap steps.
+std::vector<Observation> rack_views() {
+  Observation front, side;
+  front.id = 0;
+  side.id = 1;
+  for (int x = 0; x < 40; ++x) front.points.emplace_back(x + 0.5, 0.5);
+  for (int y = 1; y < 20; ++y) side.points.emplace_back(39.5, y + 0.5);
+  return {front, side};
+}
+
+FreeSpaceGrid grid_of(int width, int height, bool free) {
+  FreeSpaceGrid g;
+  g.resolution = 1.0;
+  g.width = width;
+  g.height = height;
+  g.free.assign(static_cast<std::size_t>(width) * height, free ? 1 : 0);
+  return g;
+}
+
+TEST(Clustering, FreeSpaceMergingJoinsFragmentsWithUnseenFloorBetween) {
+  auto config = unit_config();
+  config.max_object_width = 25.0;  // cells of 1 m here: a 40 x 20 "object" fits
+  config.max_object_length = 45.0;
+  std::vector<Observation> obs = rack_views();
+  EXPECT_EQ(cluster_observations(obs, config).size(), 2u);  // no grid: no free-space step
+  const FreeSpaceGrid unknown = grid_of(50, 30, false);
+  EXPECT_EQ(cluster_observations(obs, config, &unknown).size(), 1u);
+  // The floor between them seen free: two objects.
+  const FreeSpaceGrid seen_free = grid_of(50, 30, true);
+  EXPECT_EQ(cluster_observations(obs, config, &seen_free).size(), 2u);
+  // The hull is the triangle (0, 0), (39, 0), (39, 19): sum over x = 0..39 of
+  // floor(19 x / 39) + 1 = 401 cells, 342 outside the footprints. Free cells in the row y = 1
+  // only: the triangle holds x = 3..38 of it, 36 cells, 10.5 %.
+  FreeSpaceGrid some_free = unknown;
+  for (int x = 0; x < 50; ++x) some_free.free[static_cast<std::size_t>(1) * 50 + x] = 1;
+  config.max_free_fraction = 36.5 / 342.0;  // just above the share: still one object
+  EXPECT_EQ(cluster_observations(obs, config, &some_free).size(), 1u);
+  config.max_free_fraction = 35.5 / 342.0;
+  EXPECT_EQ(cluster_observations(obs, config, &some_free).size(), 2u);
+  // Too big for one object.
+  config.max_free_fraction = 0.05;
+  config.max_object_length = 30.0;
+  EXPECT_EQ(cluster_observations(obs, config, &unknown).size(), 2u);
+}
+
+TEST(StrayPoints, DropsSmallAndFarGroups) {
+  std::vector<core::Vec2> pts;
+  for (int i = 0; i < 10; ++i) pts.emplace_back(0.1 * i, 0.0);  // the object: 10 points
+  for (int i = 0; i < 4; ++i) pts.emplace_back(2.0 + 0.1 * i, 0.0);  // 4: kept at 0.3
+  for (int i = 0; i < 2; ++i) pts.emplace_back(0.0, 1.0 + 0.1 * i);  // 2: too few
+  for (int i = 0; i < 5; ++i) pts.emplace_back(9.0 + 0.1 * i, 0.0);  // 5, but 8.6 m away
+  const auto kept = drop_stray_points(pts, 0.3, 0.3, 4.0);
+  ASSERT_EQ(kept.size(), 14u);
+  EXPECT_EQ(kept.front(), pts.front());
+  EXPECT_EQ(kept.back(), pts[13]);
+  EXPECT_EQ(drop_stray_points(pts, 0.3, 0.3, 0.0).size(), 19u);  // no reach limit
+  EXPECT_EQ(drop_stray_points(pts, 0.0, 0.3, 4.0).size(), pts.size());
+}
+
+TEST(MakeRegion, CellsBehindPointsAlongTheRay) {
+  const std::vector<core::Vec2> pts = {{0.5, 0.5}};
+  const Footprint fp = make_footprint(pts, 1.0, 0);
+  // Seen from (0.5, -9.5): the ray goes +y; 2 m behind covers cells y = 0, 1, 2.
+  EXPECT_EQ(make_region(fp, pts, core::Vec2(0.5, -9.5), 2.0, 1.0),
+            (Footprint{cell_key(0, 0), cell_key(0, 1), cell_key(0, 2)}));
+  // Unknown viewpoint or no depth: the footprint itself.
+  EXPECT_EQ(make_region(fp, pts, core::Vec2(NAN, NAN), 2.0, 1.0), fp);
+  EXPECT_EQ(make_region(fp, pts, core::Vec2(0.5, -9.5), 0.0, 1.0), fp);
 }
 
 TEST(Clustering, MinPointsLeavesObservationsOut) {

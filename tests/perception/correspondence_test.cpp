@@ -50,39 +50,64 @@ TEST(Correspondence, MaskSizeMustMatchCamera) {
   EXPECT_THROW(correspondence_accuracy({}, cv::Mat(), cam, true), core::Error);
 }
 
-// The whole chain on the demo hall with ground-truth poses: keyframes, laser points, projection
-// with the overlap filter, checked against the gt masks.
-TEST(Correspondence, DemoHallKeptPointsLandOnTheirInstance) {
-  const io::Recording rec = io::Recording::open(ctxmap::testing::demo_recording());
-  ASSERT_TRUE(rec.ground_truth() && rec.ground_truth()->has_masks && rec.ground_truth()->has_beams);
+struct ChainResult {
+  CorrespondenceStats before, after;
+  std::size_t keyframes = 0;
+};
+
+// The whole chain with ground-truth poses: keyframes, laser points, projection with the overlap
+// filter, checked against the gt masks.
+ChainResult correspondence_over_keyframes(const io::Recording& rec, const ProjectionConfig& cfg) {
   core::Trajectory poses;
   for (std::size_t f = 0; f < rec.frames().size(); ++f)
     poses.push_back(
         {rec.frames()[f].index, rec.frames()[f].stamp_ns, rec.ground_truth()->poses[f]});
+  ChainResult r;
   const auto keyframes = select_keyframes(rec, poses, {});
-  ASSERT_GT(keyframes.size(), 10u);
-
-  CorrespondenceStats before, after;
-  std::size_t dropped = 0;
+  r.keyframes = keyframes.size();
   for (std::size_t f : keyframes) {
-    const auto pts = project_points(laser_points(rec, f), rec.calibration(), {});
+    const auto pts = project_points(laser_points(rec, f), rec.calibration(), cfg);
     const cv::Mat mask = rec.load_gt_mask(f);
-    before += correspondence_accuracy(pts, mask, rec.calibration().camera, false);
-    after += correspondence_accuracy(pts, mask, rec.calibration().camera, true);
-    for (const auto& p : pts) dropped += !p.kept;
+    r.before += correspondence_accuracy(pts, mask, rec.calibration().camera, false);
+    r.after += correspondence_accuracy(pts, mask, rec.calibration().camera, true);
   }
-  std::printf(
-      "demo hall, %zu keyframes of %zu frames: correspondence %.4f of %zu points before the "
-      "overlap "
-      "filter, %.4f of %zu kept after (%zu dropped)\n",
-      keyframes.size(), rec.frames().size(), before.accuracy(), before.points, after.accuracy(),
-      after.points, dropped);
-  ASSERT_GT(after.points, 1000u);
-  // Not 0.99: about 3% of the points lie on structure or objects that the camera sees covered by
-  // a surface above the scan plane (which has no laser points to compare with), something a
-  // laser-only overlap filter cannot detect. Measured 0.968 at the defaults.
-  EXPECT_GE(after.accuracy(), 0.96);
-  EXPECT_GE(after.accuracy(), before.accuracy());
+  return r;
+}
+
+TEST(Correspondence, DemoHallKeptPointsLandOnTheirInstance) {
+  const io::Recording rec = io::Recording::open(ctxmap::testing::demo_recording());
+  ASSERT_TRUE(rec.ground_truth() && rec.ground_truth()->has_masks && rec.ground_truth()->has_beams);
+  const ChainResult r = correspondence_over_keyframes(rec, {});
+  std::printf("demo hall, %zu keyframes: correspondence %.4f of %zu points without the overlap "
+              "filter, %.4f of %zu kept with it\n",
+              r.keyframes, r.before.accuracy(), r.before.points, r.after.accuracy(),
+              r.after.points);
+  ASSERT_GT(r.keyframes, 10u);
+  ASSERT_GT(r.after.points, 10000u);
+  // The rest are mostly beams that graze an object's edge and land a pixel beside its mask.
+  EXPECT_GE(r.after.accuracy(), 0.99);
+  EXPECT_GT(r.after.accuracy(), r.before.accuracy());
+  // Bought with points the camera may see (behind objects lower than occluder_height), not most
+  // of them.
+  EXPECT_GT(static_cast<double>(r.after.points) / r.before.points, 0.75);
+}
+
+// Camera 0.9 m beside and 0.5 m above a single laser: without the filter a sixth of the points land
+// on something else in the image.
+TEST(Correspondence, StrongParallaxSceneFilterRaisesAccuracy) {
+  const io::Recording rec =
+      io::Recording::open(ctxmap::testing::private_recording("parallax_test.yaml"));
+  const ChainResult r = correspondence_over_keyframes(rec, {});
+  ProjectionConfig image_test_only;
+  image_test_only.occluder_height = 0.0;
+  const ChainResult paper = correspondence_over_keyframes(rec, image_test_only);
+  std::printf("parallax scene: correspondence %.4f without the filter, %.4f with the image "
+              "neighbourhood test alone, %.4f with the surface test (%zu of %zu points kept)\n",
+              r.before.accuracy(), paper.after.accuracy(), r.after.accuracy(), r.after.points,
+              r.before.points);
+  ASSERT_GT(r.after.points, 2000u);
+  EXPECT_GT(r.after.accuracy(), r.before.accuracy() + 0.05);
+  EXPECT_GT(r.after.accuracy(), paper.after.accuracy() + 0.05);
 }
 
 }  // namespace

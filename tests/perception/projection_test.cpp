@@ -2,7 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <numbers>
+#include <utility>
+#include <vector>
 
 #include "ctxmap/core/config_fields.hpp"
 
@@ -114,6 +118,100 @@ TEST(Projection, OverlapFilterDropsWallBehindNearObject) {
   }
   EXPECT_GE(wall_on_object, 10);
   EXPECT_GE(wall_elsewhere, 80);
+}
+
+// A scan in beam order: the points sorted by their bearing from the laser at the base origin, with
+// consecutive beam numbers, as one laser sweeping across the scene would give them.
+std::vector<LaserPoint> sweep(std::vector<LaserPoint> pts) {
+  std::sort(pts.begin(), pts.end(), [](const LaserPoint& a, const LaserPoint& b) {
+    return std::atan2(a.p_base.y(), a.p_base.x()) < std::atan2(b.p_base.y(), b.p_base.x());
+  });
+  for (std::size_t i = 0; i < pts.size(); ++i) pts[i].beam = static_cast<int>(i);
+  return pts;
+}
+
+core::Calibration forward_camera(double x, double y, double z) {
+  core::Calibration c;
+  c.camera = core::CameraModel::from_fov(640, 480, std::numbers::pi / 2);  // f = 320
+  c.base_to_camera = {x, y, z, 0.0, 0.0, 0.0};
+  return c;
+}
+
+// Laser at the base origin 0.2 m up; camera 0.3 m to its left and 0.8 m above it. A pillar at x = 3
+// (|y| <= 0.15) shades the wall x = 6 from the laser for |y| < 0.3, but from the camera for y in
+// (-0.6, 0): the laser sees y in [-0.6, -0.3] where the camera sees the pillar. In the image those
+// wall points sit 0.8 * 320 * (1/3 - 1/6) = 43 px above the pillar's own laser points, out of reach
+// of the image neighbourhood; the surface test, extruding the pillar from the floor, drops them.
+TEST(Projection, SurfaceTestDropsPointsHiddenUnderVerticalParallax) {
+  std::vector<LaserPoint> pts;
+  for (int i = -5; i <= 5; ++i) pts.push_back(at(3.0, 0.03 * i, 0.2, 0, 1));
+  for (int i = -40; i <= 40; ++i)
+    if (std::abs(0.05 * i) >= 0.3 + 1e-9) pts.push_back(at(6.0, 0.05 * i, 0.2, 0, 0));
+  pts = sweep(pts);
+  const core::Calibration c = forward_camera(0.0, 0.3, 1.0);
+
+  ProjectionConfig image_only;
+  image_only.occluder_height = 0.0;
+  const auto paper = project_points(pts, c, image_only);
+  const auto out = project_points(pts, c, {});
+  ASSERT_EQ(out.size(), pts.size());
+  int hidden = 0, hidden_kept_by_image_test = 0;
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    const LaserPoint& p = out[i].point;
+    if (p.gt_instance == 1) {
+      EXPECT_TRUE(out[i].kept) << "pillar y " << p.p_base.y();
+      continue;
+    }
+    const double y = p.p_base.y();
+    if (y > -0.6 + 1e-6 && y < 0.0 - 1e-6) {
+      ++hidden;
+      hidden_kept_by_image_test += paper[i].kept;
+      EXPECT_FALSE(out[i].kept) << "hidden wall y " << y;
+    } else if (y < -0.65 || y > 0.05) {
+      EXPECT_TRUE(out[i].kept) << "visible wall y " << y;
+    }
+  }
+  EXPECT_EQ(hidden, 5);  // y = -0.55 ... -0.35
+  EXPECT_EQ(hidden_kept_by_image_test, hidden);
+}
+
+// Two wheels at x = 2, the laser 0.12 m up seeing the wall x = 5 between them; the camera, right
+// above the laser, sees the body the wheels carry. An opening narrower than bridge_width is taken
+// as spanned by that body; a wide one is not.
+TEST(Projection, SurfaceTestBridgesNarrowOpenings) {
+  auto scene = [](double half_gap) {
+    std::vector<LaserPoint> pts;
+    for (int i = 0; i <= 5; ++i) {
+      pts.push_back(at(2.0, half_gap + 0.03 * i, 0.12, 0, 1));
+      pts.push_back(at(2.0, -half_gap - 0.03 * i, 0.12, 0, 1));
+    }
+    const double shade = half_gap * 2.5;  // the gap as the laser sees it on the wall
+    for (int i = -60; i <= 60; ++i)
+      if (std::abs(0.05 * i) < shade - 1e-9 || std::abs(0.05 * i) > (half_gap + 0.15) * 2.5 + 1e-9)
+        pts.push_back(at(5.0, 0.05 * i, 0.12, 0, 0));
+    return sweep(pts);
+  };
+  const core::Calibration c = forward_camera(0.0, 0.0, 1.0);
+  auto kept_in_gap = [&](const std::vector<LaserPoint>& pts, double half_gap,
+                         const ProjectionConfig& cfg) {
+    int kept = 0, total = 0;
+    for (const auto& p : project_points(pts, c, cfg))
+      if (p.point.gt_instance == 0 && std::abs(p.point.p_base.y()) < half_gap * 2.5 - 0.1) {
+        ++total;
+        kept += p.kept;
+      }
+    EXPECT_GT(total, 5);
+    return std::pair(kept, total);
+  };
+  ProjectionConfig no_bridge;
+  no_bridge.bridge_width = 0.0;
+  const auto narrow = scene(0.35);  // a 0.7 m opening
+  EXPECT_EQ(kept_in_gap(narrow, 0.35, {}).first, 0);
+  const auto [kept, total] = kept_in_gap(narrow, 0.35, no_bridge);
+  EXPECT_EQ(kept, total);
+  const auto wide = scene(0.8);  // 1.6 m
+  const auto [wide_kept, wide_total] = kept_in_gap(wide, 0.8, {});
+  EXPECT_EQ(wide_kept, wide_total);
 }
 
 TEST(Projection, FilterDisabledKeepsAll) {

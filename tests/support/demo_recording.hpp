@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <random>
 #include <string>
+#include <vector>
 
 #include "ctxmap/sim/recorder.hpp"
 #include "ctxmap/sim/scene.hpp"
@@ -13,6 +14,26 @@
 namespace ctxmap::testing {
 
 inline std::string demo_scene_path() { return CTXMAP_SOURCE_DIR "/scenes/demo_hall.yaml"; }
+
+// Records a scene of scenes/ into a private temporary directory, removed at exit: for small scenes
+// a test needs whole (the demo hall is shared through ctest's fixture instead).
+inline std::filesystem::path private_recording(const std::string& scene_file) {
+  std::random_device rd;
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("ctxmap-test-" + std::to_string(rd()) + std::to_string(rd()));
+  sim::SimulateOptions o;
+  o.out = dir;
+  sim::simulate(sim::load_scene(CTXMAP_SOURCE_DIR "/scenes/" + scene_file), o);
+  static std::vector<std::filesystem::path> made;
+  static struct Cleanup {
+    ~Cleanup() {
+      std::error_code ec;
+      for (const auto& p : made) std::filesystem::remove_all(p, ec);
+    }
+  } cleanup;
+  made.push_back(dir);
+  return dir;
+}
 
 inline std::filesystem::path demo_recording() {
   static const std::filesystem::path path = [] {

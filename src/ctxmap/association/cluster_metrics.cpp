@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <map>
+#include <set>
 #include <string>
 #include <unordered_map>
 
@@ -27,6 +28,7 @@ ClusterMetrics cluster_metrics(const std::vector<Cluster>& clusters,
   std::map<int, bool> recovered;           // true instance -> majority of some cluster
   std::map<int, int> dominated_cluster;    // true instance -> clusters it is the majority of
   std::map<int, int> clusters_holding;     // true instance -> clusters holding any of it
+  std::map<int, std::set<int>> clustered_frames;  // true instance -> frames of its clustered obs
   for (const auto& c : clusters) {
     std::map<int, std::size_t> points_of;  // ordered, so ties go to the smaller instance
     std::map<int, int> count_of;
@@ -39,6 +41,7 @@ ClusterMetrics cluster_metrics(const std::vector<Cluster>& clusters,
       if (o.gt_instance < 0) continue;
       points_of[o.gt_instance] += o.points.size();
       ++count_of[o.gt_instance];
+      if (o.gt_instance > 0) clustered_frames[o.gt_instance].insert(o.frame);
     }
     int majority = -1;
     std::size_t best = 0, total = 0;
@@ -69,10 +72,9 @@ ClusterMetrics cluster_metrics(const std::vector<Cluster>& clusters,
     const int best = best_in_one_cluster[instance];
     completeness_sum += static_cast<double>(best) / count;
     if (recovered[instance]) ++m.instances_recovered;
-    if (count >= 2) {
+    if (clustered_frames[instance].size() >= 2) {
       ++m.instances_seen_twice;
-      // best == count: every observation in one cluster (none unclustered, none elsewhere).
-      if (best == count && clusters_holding[instance] == 1 && dominated_cluster[instance] >= 1)
+      if (clusters_holding[instance] == 1 && dominated_cluster[instance] >= 1)
         ++m.instances_exactly_one_cluster;
     }
   }

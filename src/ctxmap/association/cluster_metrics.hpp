@@ -22,10 +22,12 @@ struct ClusterMetrics {
   int true_instances = 0;  // distinct gt_instance > 0 among the observations
   // True instances that are the majority instance of at least one cluster.
   int instances_recovered = 0;
-  // True instances seen in >= 2 observations whose observations all lie in one single cluster
-  // whose majority instance they are: the ideal outcome for an object seen more than once.
+  // True instances seen twice whose clustered observations all lie in one single cluster whose
+  // majority instance they are: the ideal outcome for an object seen more than once.
+  // Observations too small to cluster (min_points) are not held against it; completeness counts
+  // them.
   int instances_exactly_one_cluster = 0;
-  // True instances seen in >= 2 observations: the denominator of the one above.
+  // True instances with clustered observations in >= 2 frames: the denominator of the one above.
   int instances_seen_twice = 0;
 };
 

@@ -28,6 +28,30 @@ Footprint make_footprint(const std::vector<core::Vec2>& points, double resolutio
   return cells;
 }
 
+Footprint make_region(const Footprint& footprint, const std::vector<core::Vec2>& points,
+                      const core::Vec2& viewpoint, double depth, double resolution) {
+  if (!(resolution > 0)) throw core::Error("footprint resolution must be positive");
+  if (!(depth > 0) || !viewpoint.allFinite()) return footprint;
+  // Half-cell steps, so the march along a diagonal ray misses no cell it crosses by much.
+  const double step = resolution / 2;
+  const int steps = static_cast<int>(std::ceil(depth / step));
+  Footprint cells = footprint;
+  for (const auto& p : points) {
+    const core::Vec2 ray = p - viewpoint;
+    const double length = ray.norm();
+    if (!p.allFinite() || !(length > 1e-9)) continue;
+    const core::Vec2 dir = ray / length;
+    for (int k = 1; k <= steps; ++k) {
+      const core::Vec2 q = p + dir * std::min(k * step, depth);
+      cells.push_back(cell_key(static_cast<int>(std::floor(q.x() / resolution)),
+                               static_cast<int>(std::floor(q.y() / resolution))));
+    }
+  }
+  std::sort(cells.begin(), cells.end());
+  cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
+  return cells;
+}
+
 double footprint_iou(const Footprint& a, const Footprint& b) {
   std::size_t i = 0, j = 0, common = 0;
   while (i < a.size() && j < b.size()) {

@@ -15,6 +15,13 @@ namespace ctxmap::association {
 Footprint make_footprint(const std::vector<core::Vec2>& points, double resolution,
                          int dilation_cells);
 
+// `footprint` plus the cells behind each point as seen from `viewpoint`, up to `depth` metres
+// further along the ray: a single view shows one face of an object, and the rest of it lies in the
+// shade of that face, so two views of different faces of one object overlap there. Returns the
+// footprint unchanged when depth <= 0 or the viewpoint is not finite.
+Footprint make_region(const Footprint& footprint, const std::vector<core::Vec2>& points,
+                      const core::Vec2& viewpoint, double depth, double resolution);
+
 // |a ∩ b| / |a ∪ b|; 0 when both are empty. Linear merge of the sorted keys, no allocation.
 double footprint_iou(const Footprint& a, const Footprint& b);
 

@@ -3,6 +3,7 @@
 // and their footprint (occupied cells at map resolution).
 
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "ctxmap/core/geometry.hpp"
@@ -23,14 +24,20 @@ struct Observation {
   int frame = 0;  // frame index (recording)
   int mask = 0;   // mask index within that frame
   std::vector<core::Vec2> points;  // kept laser points inside the mask, map frame
-  Footprint footprint;
+  // Where the camera stood (map frame), for the cells hidden behind the points; NaN when unknown.
+  core::Vec2 viewpoint{std::numeric_limits<double>::quiet_NaN(),
+                       std::numeric_limits<double>::quiet_NaN()};
+  Footprint footprint;  // the cells the points lie in (dilated)
+  // footprint plus the cells right behind it as seen from the viewpoint: where the rest of the
+  // object may be, which the camera could not see. Association compares regions.
+  Footprint region;
   int gt_instance = -1;  // majority ground-truth instance of its points (-1 unknown, 0 structure)
 };
 
 struct Cluster {
   int id = 0;
   std::vector<int> observations;  // ids into the observation list
-  Footprint footprint;            // union of the members'
+  Footprint footprint;            // union of the members' footprints (not their regions)
   int gt_instance = -1;           // majority ground-truth instance over the members' points
 };
 

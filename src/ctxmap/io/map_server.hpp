@@ -7,7 +7,7 @@
 //   origin: [x, y, yaw]       # pose of the image's lower-left pixel corner in the map frame
 //   negate: 0
 //   occupied_thresh: 0.65
-//   free_thresh: 0.25
+//   free_thresh: 0.196
 //
 // and an 8-bit greyscale image whose row 0 is the top of the map (highest y). In trinary mode
 // 0 = occupied, 254 = free, 205 = unknown.
@@ -26,7 +26,7 @@ struct MapServerMap {
   core::Vec3 origin = core::Vec3::Zero();  // x [m], y [m], yaw [rad]
   bool negate = false;
   double occupied_thresh = 0.65;
-  double free_thresh = 0.25;
+  double free_thresh = 0.196;
   std::string mode = "trinary";
   cv::Mat image;  // 8UC1, row 0 = top
 };

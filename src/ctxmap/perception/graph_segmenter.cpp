@@ -81,9 +81,18 @@ std::vector<Mask> GraphSegmenter::segment(const cv::Mat& bgr_image, const cv::Ma
 
   cv::Mat labels;
   {
+    // The graph pass dominates the cost and works as well on a smaller image: object-sized
+    // regions are what the merging below builds anyway. Labels come back to full size, so the
+    // colour statistics and the masks keep full resolution.
+    const double scale = std::clamp(c.graph_scale, 0.1, 1.0);
+    const bool shrink = scale < 1.0;
+    cv::Mat input = bgr_image;
+    if (shrink) cv::resize(bgr_image, input, cv::Size(), scale, scale, cv::INTER_AREA);
     auto gs = cv::ximgproc::segmentation::createGraphSegmentation(
-        c.graph_sigma, static_cast<float>(c.graph_k), c.graph_min_size);
-    gs->processImage(bgr_image, labels);
+        c.graph_sigma * scale, static_cast<float>(c.graph_k * scale * scale),
+        std::max(1, static_cast<int>(std::lround(c.graph_min_size * scale * scale))));
+    gs->processImage(input, labels);
+    if (shrink) cv::resize(labels, labels, bgr_image.size(), 0, 0, cv::INTER_NEAREST);
   }
   double max_label = 0;
   cv::minMaxLoc(labels, nullptr, &max_label);

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <numbers>
+#include <utility>
 
 namespace ctxmap::perception {
 namespace {
@@ -64,6 +66,140 @@ void overlap_filter(std::vector<ProjectedPoint>& pts, const core::CameraModel& c
   for (std::size_t i = 0; i < n; ++i) pts[i].kept = !hidden[i];
 }
 
+// One vertical wall of the 2.5D scan model: the segment between two neighbouring beam endpoints in
+// the base_link xy-plane, from the floor (z = 0) to `top`.
+struct Surface {
+  core::Vec2 a, b;
+  double top = 0.0;
+};
+
+// Surfaces between neighbouring beams closer than `gap`, and bridges over openings up to `bridge`
+// wide through which the laser sees farther: between a vehicle's wheels, a rack's uprights or a
+// pallet's blocks the camera, looking from elsewhere, sees the body, beams or deck that stand
+// above or below the scan plane.
+std::vector<Surface> scan_surfaces(const std::vector<LaserPoint>& points,
+                                   const std::vector<core::Vec2>& laser_origins, double height,
+                                   double gap, double bridge, double margin) {
+  std::vector<std::uint32_t> order(points.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<std::uint32_t>(i);
+  std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
+    return std::pair(points[a].laser, points[a].beam) < std::pair(points[b].laser, points[b].beam);
+  });
+  auto origin = [&](const LaserPoint& p) {
+    return p.laser >= 0 && static_cast<std::size_t>(p.laser) < laser_origins.size()
+               ? laser_origins[static_cast<std::size_t>(p.laser)]
+               : core::Vec2(0, 0);
+  };
+  std::vector<double> range(order.size());
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    const LaserPoint& p = points[order[k]];
+    range[k] = (p.p_base.head<2>() - origin(p)).norm();
+  }
+  std::vector<Surface> out;
+  auto add = [&](const LaserPoint& p, const LaserPoint& q) {
+    out.push_back({p.p_base.head<2>(), q.p_base.head<2>(),
+                   std::max({height, p.p_base.z(), q.p_base.z()})});
+  };
+  for (std::size_t k = 0; k + 1 < order.size(); ++k) {
+    const LaserPoint& p = points[order[k]];
+    const LaserPoint& next = points[order[k + 1]];
+    if (next.laser != p.laser) continue;
+    const core::Vec2 a = p.p_base.head<2>();
+    if (next.beam == p.beam + 1 && (next.p_base.head<2>() - a).norm() <= gap) {
+      add(p, next);
+      continue;
+    }
+    if (!(bridge > 0)) continue;
+    // An opening starts here when the laser sees deeper (or nothing) next; it is bridged to the
+    // first point back within `bridge` of this one if everything seen through it lies deeper than
+    // both ends. The search ends where the scan comes back nearer without closing the opening.
+    double shallowest_inside = std::numeric_limits<double>::infinity();
+    for (std::size_t m = k + 1; m < order.size(); ++m) {
+      const LaserPoint& q = points[order[m]];
+      if (q.laser != p.laser) break;
+      const bool opening = m > k + 1 || q.beam > p.beam + 1;
+      if (opening && (q.p_base.head<2>() - a).norm() <= bridge &&
+          shallowest_inside > std::max(range[k], range[m]) + margin) {
+        add(p, q);
+        break;
+      }
+      shallowest_inside = std::min(shallowest_inside, range[m]);
+      if (shallowest_inside <= range[k] + margin) break;
+    }
+  }
+  return out;
+}
+
+// Azimuth bins around the camera's position in the xy-plane, each listing the surfaces whose
+// angular extent overlaps it, so a ray is only tested against surfaces in its direction.
+class SurfaceIndex {
+ public:
+  SurfaceIndex(const std::vector<Surface>& surfaces, core::Vec2 eye) : eye_(eye), bins_(kBins) {
+    for (std::uint32_t s = 0; s < surfaces.size(); ++s) {
+      int b0 = bin(surfaces[s].a), b1 = bin(surfaces[s].b);
+      // The shorter way round: a surface cannot subtend more than half a turn unless it passes
+      // through the eye, and then it spans every direction anyway.
+      if (b1 < b0) std::swap(b0, b1);
+      if (b1 - b0 > kBins / 2) {
+        for (int b = b1; b < kBins; ++b) bins_[b].push_back(s);
+        for (int b = 0; b <= b0; ++b) bins_[b].push_back(s);
+      } else {
+        for (int b = b0; b <= b1; ++b) bins_[b].push_back(s);
+      }
+    }
+  }
+  const std::vector<std::uint32_t>& along(core::Vec2 p) const { return bins_[bin(p)]; }
+
+ private:
+  static constexpr int kBins = 2048;
+  int bin(core::Vec2 p) const {
+    const double a = std::atan2(p.y() - eye_.y(), p.x() - eye_.x());  // [-pi, pi]
+    return std::clamp(static_cast<int>((a + std::numbers::pi) / (2 * std::numbers::pi) * kBins),
+                      0, kBins - 1);
+  }
+  core::Vec2 eye_;
+  std::vector<std::vector<std::uint32_t>> bins_;
+};
+
+// Marks points whose ray from the camera centre passes through a scan surface more than `margin`
+// before the point.
+void surface_filter(std::vector<ProjectedPoint>& pts, const std::vector<LaserPoint>& all,
+                    const core::Calibration& calibration, const ProjectionConfig& config) {
+  const double height = config.occluder_height, margin = config.depth_margin;
+  if (!(height > 0) || pts.empty()) return;
+  std::vector<core::Vec2> laser_origins;
+  for (const core::LaserSpec& l : calibration.lasers)
+    laser_origins.emplace_back(l.extrinsics.x, l.extrinsics.y);
+  const std::vector<Surface> surfaces = scan_surfaces(
+      all, laser_origins, height, config.surface_gap, config.bridge_width, margin);
+  const core::Vec3 eye = calibration.optical_from_base().inverse().translation();
+  if (surfaces.empty()) return;
+  const core::Vec2 eye2 = eye.head<2>();
+  const SurfaceIndex index(surfaces, eye2);
+  for (ProjectedPoint& p : pts) {
+    const core::Vec3 ray = p.point.p_base - eye;
+    const core::Vec2 d = ray.head<2>();
+    const double length = ray.norm();
+    if (!(length > margin)) continue;
+    const double t_max = 1.0 - margin / length;  // crossings beyond this are within the margin
+    for (std::uint32_t s : index.along(p.point.p_base.head<2>())) {
+      const Surface& w = surfaces[s];
+      // eye2 + t d = a + u (b - a): Cramer's rule on the 2x2 system.
+      const core::Vec2 e = w.b - w.a, r = w.a - eye2;
+      const double det = e.x() * d.y() - e.y() * d.x();
+      if (std::abs(det) < 1e-12) continue;  // parallel to the ray: seen edge-on, hides nothing
+      const double t = (e.x() * r.y() - e.y() * r.x()) / det;
+      const double u = (d.x() * r.y() - d.y() * r.x()) / det;
+      if (t <= 0 || t >= t_max || u < 0 || u > 1) continue;
+      const double z = eye.z() + t * ray.z();
+      if (z >= 0 && z <= w.top) {
+        p.kept = false;
+        break;
+      }
+    }
+  }
+}
+
 }  // namespace
 
 std::vector<ProjectedPoint> project_points(const std::vector<LaserPoint>& points,
@@ -80,6 +216,7 @@ std::vector<ProjectedPoint> project_points(const std::vector<LaserPoint>& points
     out.push_back({p, *px, q.z(), true});
   }
   overlap_filter(out, camera, config.neighbourhood_px, config.depth_margin);
+  surface_filter(out, points, calibration, config);
   return out;
 }
 

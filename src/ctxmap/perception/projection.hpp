@@ -14,12 +14,23 @@ struct ProjectionConfig {
   double min_depth = 0.05;
   double neighbourhood_px = 4.0;
   double depth_margin = 0.25;
+  double occluder_height = 2.0;
+  double surface_gap = 0.2;
+  double bridge_width = 1.0;
 };
 
 // The overlap filter: laser and camera sit apart, so the laser sees surfaces behind a nearer object
-// that the camera does not see, and those points project onto the nearer object. Among points that
-// land within neighbourhood_px of each other in the image, points more than depth_margin metres
-// deeper than the nearest one are therefore dropped (marked kept = false).
+// that the camera does not see, and those points project onto the nearer object. Two tests, each
+// of which can drop a point (kept = false):
+// - image neighbourhood (the paper's): among points that land within neighbourhood_px of each
+//   other in the image, points more than depth_margin deeper than the nearest one;
+// - surface: the scan, joined into surfaces between neighbouring beams and extruded from the floor
+//   to occluder_height, is a 2.5D model of what stands in the hall; a point whose camera ray crosses
+//   a surface more than depth_margin before reaching it is hidden. This is exact geometry (lens
+//   distortion and any camera placement included) and covers the vertical parallax the image test
+//   cannot: with the camera above the laser a hidden point appears well above its occluder's laser
+//   points. Objects lower than occluder_height cost the points the camera would see over them;
+//   they are dropped, never wrongly kept.
 template <class V>
 void visit_fields(V& v, ProjectionConfig& c) {
   v.field("min_depth", c.min_depth,
@@ -32,6 +43,20 @@ void visit_fields(V& v, ProjectionConfig& c) {
   v.field("depth_margin", c.depth_margin,
           "[m] overlap filter: a point more than this much deeper than the nearest point in its "
           "neighbourhood is dropped as hidden from the camera");
+  v.field("occluder_height", c.occluder_height,
+          "[m above base_link z = 0, the floor] surface test: the scan's surfaces are taken to stand "
+          "on the floor and rise to this height; a point whose camera ray passes through such a "
+          "surface more than depth_margin before it is dropped; this catches what the image "
+          "neighbourhood misses when the camera sits above the laser (a hidden point shows up "
+          "above its occluder's own laser points); <= 0 disables the test");
+  v.field("surface_gap", c.surface_gap,
+          "[m] surface test: endpoints of neighbouring beams of one laser closer than this belong to "
+          "one surface");
+  v.field("bridge_width", c.bridge_width,
+          "[m] surface test: an opening in the scan up to this wide, through which the laser sees "
+          "deeper, is taken as spanned by the object around it (a vehicle's body between its "
+          "wheels, a rack's beams between its uprights, a pallet's deck between its blocks: parts "
+          "above or below the scan plane that the camera sees); 0 disables bridging");
 }
 
 struct ProjectedPoint {

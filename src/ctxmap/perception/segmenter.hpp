@@ -18,6 +18,7 @@ struct SegmenterConfig {
   double graph_sigma = 0.8;  // Gaussian smoothing before segmentation [px]
   double graph_k = 300;      // scale: larger gives larger initial segments
   int graph_min_size = 200;  // smallest initial segment [px]
+  double graph_scale = 0.5;  // image scale for the graph pass
   // Region merging and filtering.
   double merge_color_distance = 12.0;  // merge adjacent segments whose mean Lab colours differ less
   double max_area_fraction = 0.25;     // drop segments larger than this share of the image
@@ -33,7 +34,10 @@ void visit_fields(V& v, SegmenterConfig& c) {
       "graph: built-in weight-free segmenter; oracle: masks from the recording's ground truth");
   v.field("graph_sigma", c.graph_sigma, "Gaussian smoothing before graph segmentation [px]");
   v.field("graph_k", c.graph_k, "graph segmentation scale; larger gives larger initial segments");
-  v.field("graph_min_size", c.graph_min_size, "smallest initial graph segment [px]");
+  v.field("graph_min_size", c.graph_min_size, "smallest initial graph segment [px at full size]");
+  v.field("graph_scale", c.graph_scale,
+          "the graph pass runs on the image scaled by this (0.1..1; labels return to full size, "
+          "smoothing and sizes scale with it); 1: full size, slower");
   v.field("merge_color_distance", c.merge_color_distance,
           "merge adjacent segments whose mean colours differ less than this (CIE76 Lab delta E)");
   v.field("max_area_fraction", c.max_area_fraction,

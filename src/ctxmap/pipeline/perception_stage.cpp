@@ -10,6 +10,7 @@
 #include "ctxmap/core/error.hpp"
 #include "ctxmap/core/progress.hpp"
 #include "ctxmap/io/atomic_write.hpp"
+#include "ctxmap/io/map_server.hpp"
 #include "ctxmap/io/poses_csv.hpp"
 #include "ctxmap/perception/correspondence.hpp"
 #include "ctxmap/perception/laser_points.hpp"
@@ -33,7 +34,11 @@ int majority(const std::map<int, int>& votes) {
 }
 
 struct KeyframeResult {
-  perception::FrameMasks masks;
+  int frame = 0;
+  // The masks as their file's text: full-size bitmaps of every keyframe held until the end would
+  // cost hundreds of MB.
+  std::string masks_json;
+  int mask_count = 0;
   std::vector<association::Observation> observations;
   std::string correspondences_csv;
   std::optional<perception::MaskQuality> quality;
@@ -47,10 +52,12 @@ void write_observations(const fs::path& path, const std::vector<association::Obs
   for (const auto& o : obs) {
     json pts = json::array();
     for (const auto& p : o.points) pts.push_back({p.x(), p.y()});
-    list.push_back({{"id", o.id}, {"frame", o.frame}, {"mask", o.mask}, {"gt_instance", o.gt_instance},
-                    {"points", pts}});
+    json entry = {{"id", o.id}, {"frame", o.frame}, {"mask", o.mask}, {"gt_instance", o.gt_instance}};
+    if (o.viewpoint.allFinite()) entry["viewpoint"] = {o.viewpoint.x(), o.viewpoint.y()};
+    entry["points"] = std::move(pts);
+    list.push_back(std::move(entry));
   }
-  const json doc = {{"format", "ctxmap-observations"}, {"format_version", 1}, {"observations", list}};
+  const json doc = {{"format", "ctxmap-observations"}, {"format_version", 2}, {"observations", list}};
   io::write_file_atomic(path, doc.dump() + "\n");
 }
 
@@ -61,8 +68,10 @@ std::vector<association::Observation> read_observations(const fs::path& path) {
   } catch (const json::exception& e) {
     throw core::Error(std::string("not valid JSON: ") + e.what(), {path.string(), 0, ""});
   }
-  if (doc.value("format", "") != "ctxmap-observations" || doc.value("format_version", 0) != 1)
-    throw core::Error("not a ctxmap-observations file of format_version 1", {path.string(), 0, "format"});
+  // Version 1 had no viewpoints: its observations get regions equal to their footprints.
+  const int version = doc.is_object() ? doc.value("format_version", 0) : 0;
+  if (!doc.is_object() || doc.value("format", "") != "ctxmap-observations" || version < 1 || version > 2)
+    throw core::Error("not a ctxmap-observations file of format_version 1 or 2", {path.string(), 0, "format"});
   std::vector<association::Observation> out;
   try {
     for (const auto& o : doc.at("observations")) {
@@ -71,6 +80,8 @@ std::vector<association::Observation> read_observations(const fs::path& path) {
       ob.frame = o.at("frame").get<int>();
       ob.mask = o.at("mask").get<int>();
       ob.gt_instance = o.at("gt_instance").get<int>();
+      if (o.contains("viewpoint"))
+        ob.viewpoint = core::Vec2(o.at("viewpoint").at(0).get<double>(), o.at("viewpoint").at(1).get<double>());
       for (const auto& p : o.at("points")) ob.points.emplace_back(p.at(0).get<double>(), p.at(1).get<double>());
       out.push_back(std::move(ob));
     }
@@ -97,12 +108,19 @@ SegmentStageSummary run_segment_stage(const io::Recording& rec, const core::Traj
     const std::size_t f = keyframes[k];
     KeyframeResult& r = results[k];
     const cv::Mat image = rec.load_image(f);
+    // Recording::open checks image headers; this guards the pixel lookups below against a file
+    // changed since.
+    if (image.cols != calib.camera.width || image.rows != calib.camera.height)
+      throw core::Error(fmt::format("frame {}: the image is {}x{}, the camera calibration says {}x{}",
+                                    rec.frames()[f].index, image.cols, image.rows,
+                                    calib.camera.width, calib.camera.height));
+    perception::FrameMasks masks;
     const cv::Mat gt = has_gt_masks ? rec.load_gt_mask(f) : cv::Mat();
-    r.masks.frame = rec.frames()[f].index;
-    r.masks.width = image.cols;
-    r.masks.height = image.rows;
-    r.masks.masks = segmenter->segment(image, gt);
-    if (!gt.empty()) r.quality = perception::evaluate_mask_quality(r.masks.masks, gt, config.segmentation.min_area);
+    masks.frame = rec.frames()[f].index;
+    masks.width = image.cols;
+    masks.height = image.rows;
+    masks.masks = segmenter->segment(image, gt);
+    if (!gt.empty()) r.quality = perception::evaluate_mask_quality(masks.masks, gt, config.segmentation.min_area);
 
     const auto projected = perception::project_points(perception::laser_points(rec, f), calib, config.projection);
     if (!gt.empty()) {
@@ -112,7 +130,8 @@ SegmentStageSummary run_segment_stage(const io::Recording& rec, const core::Traj
     // Each kept point joins the masks holding its pixel; a mask's points, in the map frame through
     // the frame's pose, are its observation.
     const core::Pose2& pose = poses[f].pose;
-    std::vector<association::Observation> obs(r.masks.masks.size());
+    const core::Vec2 viewpoint = pose.apply(core::Vec2(calib.base_to_camera.x, calib.base_to_camera.y));
+    std::vector<association::Observation> obs(masks.masks.size());
     std::vector<std::map<int, int>> votes(obs.size());
     std::string csv = "laser,beam,u,v,depth,kept,mask\n";
     for (const auto& p : projected) {
@@ -120,8 +139,9 @@ SegmentStageSummary run_segment_stage(const io::Recording& rec, const core::Traj
       int first_mask = -1;
       if (p.kept) {
         for (std::size_t m = 0; m < obs.size(); ++m) {
-          const cv::Mat& bm = r.masks.masks[m].bitmap;
-          if (bm.at<std::uint8_t>(v, u) == 0) continue;
+          const cv::Mat& bm = masks.masks[m].bitmap;
+          if (bm.cols != image.cols || bm.rows != image.rows || bm.at<std::uint8_t>(v, u) == 0)
+            continue;
           if (first_mask < 0) first_mask = static_cast<int>(m);
           obs[m].points.push_back(pose.apply(core::Vec2(p.point.p_base.x(), p.point.p_base.y())));
           if (p.point.gt_instance >= 0) ++votes[m][p.point.gt_instance];
@@ -135,9 +155,14 @@ SegmentStageSummary run_segment_stage(const io::Recording& rec, const core::Traj
       obs[m].frame = rec.frames()[f].index;
       obs[m].mask = static_cast<int>(m);
       obs[m].gt_instance = majority(votes[m]);
+      obs[m].viewpoint = viewpoint;
       r.observations.push_back(std::move(obs[m]));
     }
     r.correspondences_csv = std::move(csv);
+    r.frame = masks.frame;
+    r.mask_count = static_cast<int>(masks.masks.size());
+    r.masks_json = perception::frame_masks_to_json(masks);
+
     progress.tick();
   });
   progress.finish();
@@ -152,9 +177,9 @@ SegmentStageSummary run_segment_stage(const io::Recording& rec, const core::Traj
   for (std::size_t k = 0; k < keyframes.size(); ++k) {
     KeyframeResult& r = results[k];
     kf_poses.push_back(poses[keyframes[k]]);
-    perception::write_frame_masks(run / "masks" / (stem(r.masks.frame) + ".json"), r.masks);
-    io::write_file_atomic(run / "correspondences" / (stem(r.masks.frame) + ".csv"), r.correspondences_csv);
-    s.masks += static_cast<int>(r.masks.masks.size());
+    io::write_file_atomic(run / "masks" / (stem(r.frame) + ".json"), r.masks_json);
+    io::write_file_atomic(run / "correspondences" / (stem(r.frame) + ".csv"), r.correspondences_csv);
+    s.masks += r.mask_count;
     for (auto& o : r.observations) {
       o.id = static_cast<int>(observations.size());
       observations.push_back(std::move(o));
@@ -183,12 +208,36 @@ SegmentStageSummary run_segment_stage(const io::Recording& rec, const core::Traj
   return s;
 }
 
+association::FreeSpaceGrid free_space_of(const io::MapServerMap& map) {
+  association::FreeSpaceGrid g;
+  g.origin = map.origin.head<2>();
+  g.yaw = map.origin.z();
+  g.resolution = map.resolution;
+  g.width = map.image.cols;
+  g.height = map.image.rows;
+  g.free.resize(static_cast<std::size_t>(g.width) * g.height);
+  for (int r = 0; r < g.height; ++r) {
+    const std::uint8_t* row = map.image.ptr<std::uint8_t>(g.height - 1 - r);  // image row 0 = top
+    for (int c = 0; c < g.width; ++c) {
+      // map_server's reading of a pixel: occupancy probability from the grey value.
+      const double p = map.negate ? row[c] / 255.0 : (255.0 - row[c]) / 255.0;
+      g.free[static_cast<std::size_t>(r) * g.width + c] = p < map.free_thresh;
+    }
+  }
+  return g;
+}
+
 ClusterStageSummary run_cluster_stage(const AssociationConfig& config, const fs::path& run) {
   const auto start = std::chrono::steady_clock::now();
   std::vector<association::Observation> observations = read_observations(run / "observations.json");
+  // The SLAM stage's occupancy grid, for free-space merging; without it that step is skipped.
+  std::optional<association::FreeSpaceGrid> free_space;
+  if (fs::exists(run / "map.yaml")) free_space = free_space_of(io::read_map_server(run / "map.yaml"));
   std::vector<association::Cluster> clusters =
-      config.backend == "oracle" ? association::oracle_clusters(observations, config.clustering.min_points)
-                                 : association::cluster_observations(observations, config.clustering);
+      config.backend == "oracle"
+          ? association::oracle_clusters(observations, config.clustering.min_points)
+          : association::cluster_observations(observations, config.clustering,
+                                               free_space ? &*free_space : nullptr);
   json list = json::array();
   for (const auto& c : clusters) {
     json members = json::array();

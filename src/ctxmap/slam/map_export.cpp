@@ -12,7 +12,7 @@ io::MapServerMap to_map_server(const OccupancyGrid& grid, const std::string& ima
   m.origin = core::Vec3(grid.origin_x(), grid.origin_y(), 0.0);
   m.negate = false;
   m.occupied_thresh = 0.65;
-  m.free_thresh = 0.25;
+  m.free_thresh = 0.196;
   m.mode = "trinary";
   m.image = cv::Mat(grid.height(), grid.width(), CV_8UC1, cv::Scalar(205));
   for (int cy = 0; cy < grid.height(); ++cy) {

@@ -13,7 +13,8 @@ namespace ctxmap::slam {
 
 // The map_server image of a grid, trinary: occupied 0 (black), free 254, unknown 205, row 0 = the
 // highest y; origin = the grid's lower-left corner, yaw 0. The thresholds written are map_saver's
-// (0.65 / 0.25): the image is already trinary, they only have to separate 0, 205 and 254.
+// (0.65 / 0.196): the image is already trinary, they only have to separate 0, 205 and 254 (205
+// reads as occupancy (255 - 205) / 255 = 0.19608, which must not fall below free_thresh).
 io::MapServerMap to_map_server(const OccupancyGrid& grid,
                                const std::string& image_file = "map.pgm");
 

@@ -1,0 +1,18 @@
+#pragma once
+// A mask's points are mostly its object's, plus strays: surfaces seen past the object's edge or
+// through it (a wall behind a rack) that the overlap filter could not rule out.
+
+#include <vector>
+
+#include "ctxmap/core/geometry.hpp"
+
+namespace ctxmap::association {
+
+// Splits the points into groups linked by steps of at most `gap` metres and keeps the largest group
+// and the groups with at least `keep_fraction` of its points that lie wholly within `max_extent`
+// of its centroid (one object's reach; <= 0: no limit); order is preserved. gap <= 0 keeps all.
+// Linear in the number of points (a hash grid of gap-sized cells).
+std::vector<core::Vec2> drop_stray_points(const std::vector<core::Vec2>& points, double gap,
+                                          double keep_fraction, double max_extent);
+
+}  // namespace ctxmap::association
