@@ -5,6 +5,7 @@
 #include <tbb/parallel_for.h>
 
 #include <chrono>
+#include <cmath>
 #include <map>
 
 #include "ctxmap/core/error.hpp"
@@ -135,7 +136,8 @@ SegmentStageSummary run_segment_stage(const io::Recording& rec, const core::Traj
     std::vector<std::map<int, int>> votes(obs.size());
     std::string csv = "laser,beam,u,v,depth,kept,mask\n";
     for (const auto& p : projected) {
-      const int u = static_cast<int>(std::lround(p.pixel.x())), v = static_cast<int>(std::lround(p.pixel.y()));
+      // The pixel holding (u, v) as CameraModel::contains rounds it (lround would take -0.5 to -1).
+      const int u = static_cast<int>(std::floor(p.pixel.x() + 0.5)), v = static_cast<int>(std::floor(p.pixel.y() + 0.5));
       int first_mask = -1;
       if (p.kept) {
         for (std::size_t m = 0; m < obs.size(); ++m) {
