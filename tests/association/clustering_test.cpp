@@ -183,6 +183,23 @@ TEST(MakeRegion, CellsBehindPointsAlongTheRay) {
   EXPECT_EQ(make_region(fp, pts, core::Vec2(0.5, -9.5), 0.0, 1.0), fp);
 }
 
+// Empty masks give observations without points (or none at all): no cluster, no crash, also with
+// a grid and non-finite points.
+TEST(Clustering, EmptyAndDegenerateObservations) {
+  std::vector<Observation> none;
+  EXPECT_TRUE(cluster_observations(none, ClusteringConfig{}).empty());
+  Observation empty, nan_only;
+  nan_only.id = 1;
+  nan_only.points = {core::Vec2(NAN, 1.0), core::Vec2(2.0, INFINITY)};
+  nan_only.viewpoint = core::Vec2(0, 0);
+  std::vector<Observation> obs = {empty, nan_only};
+  const FreeSpaceGrid grid = grid_of(4, 4, false);
+  ClusteringConfig config;
+  config.min_points = 0;
+  const auto clusters = cluster_observations(obs, config, &grid);
+  for (const auto& c : clusters) EXPECT_TRUE(c.footprint.empty());
+}
+
 TEST(Clustering, MinPointsLeavesObservationsOut) {
   // The small one would bridge nothing; it must simply be in no cluster, and not be dropped.
   std::vector<Observation> obs = {rect_obs(0, 0, 10), rect_obs(1, 0, 4), rect_obs(2, 50, 10)};
