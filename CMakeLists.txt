@@ -34,7 +34,7 @@ ctxmap_module(slam DEPS ctxmap_core ctxmap_io ${OpenCV_LIBS} TBB::tbb)
 ctxmap_module(eval DEPS ctxmap_core ctxmap_io ctxmap_slam)
 ctxmap_module(perception DEPS ctxmap_core ctxmap_io ${OpenCV_LIBS} TBB::tbb)
 ctxmap_module(association DEPS ctxmap_core ctxmap_io)
-ctxmap_module(reasoning DEPS ctxmap_core yaml-cpp nlohmann_json::nlohmann_json)
+ctxmap_module(reasoning DEPS ctxmap_core ctxmap_io ctxmap_perception ctxmap_association ${OpenCV_LIBS} yaml-cpp nlohmann_json::nlohmann_json)
 ctxmap_module(viz DEPS ctxmap_core ctxmap_io ctxmap_sim ctxmap_slam ${OpenCV_LIBS})
 ctxmap_module(pipeline DEPS ctxmap_core ctxmap_io ctxmap_sim ctxmap_viz ctxmap_slam ctxmap_eval ctxmap_perception ctxmap_association ctxmap_reasoning)
 
