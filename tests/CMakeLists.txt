@@ -34,3 +34,15 @@ endfunction()
 foreach(module core io sim slam eval perception association reasoning viz pipeline apps)
   ctxmap_test_module(${module})
 endforeach()
+
+# The reasoning tests run the VLM backends against a cpp-httplib server on loopback. Debian's
+# shared library is built with OpenSSL, zlib and Brotli, so the header must see the same macros.
+if(TARGET test_reasoning)
+  if(NOT HTTPLIB_INCLUDE_DIR OR NOT HTTPLIB_LIBRARY)
+    message(FATAL_ERROR "cpp-httplib not found (install libcpp-httplib-dev)")
+  endif()
+  target_include_directories(test_reasoning PRIVATE ${HTTPLIB_INCLUDE_DIR})
+  target_link_libraries(test_reasoning PRIVATE ${HTTPLIB_LIBRARY})
+  target_compile_definitions(test_reasoning PRIVATE CPPHTTPLIB_OPENSSL_SUPPORT
+                             CPPHTTPLIB_ZLIB_SUPPORT CPPHTTPLIB_BROTLI_SUPPORT)
+endif()
