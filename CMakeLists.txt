@@ -22,6 +22,8 @@ find_package(fmt REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(TBB REQUIRED)
 find_package(CURL REQUIRED)
+# SHA-256 for the VLM answer cache's content addresses.
+find_package(OpenSSL REQUIRED)
 # cpp-httplib serves the VLM backends' loopback test server only; Debian ships no CMake config.
 find_path(HTTPLIB_INCLUDE_DIR httplib.h)
 find_library(HTTPLIB_LIBRARY NAMES cpp-httplib)
@@ -38,9 +40,13 @@ ctxmap_module(slam DEPS ctxmap_core ctxmap_io ${OpenCV_LIBS} TBB::tbb)
 ctxmap_module(eval DEPS ctxmap_core ctxmap_io ctxmap_slam)
 ctxmap_module(perception DEPS ctxmap_core ctxmap_io ${OpenCV_LIBS} TBB::tbb)
 ctxmap_module(association DEPS ctxmap_core ctxmap_io)
-ctxmap_module(reasoning DEPS ctxmap_core ctxmap_io ctxmap_perception ctxmap_association ${OpenCV_LIBS} yaml-cpp nlohmann_json::nlohmann_json CURL::libcurl)
+ctxmap_module(reasoning DEPS ctxmap_core ctxmap_io ctxmap_perception ctxmap_association ${OpenCV_LIBS} yaml-cpp nlohmann_json::nlohmann_json CURL::libcurl OpenSSL::Crypto)
 ctxmap_module(viz DEPS ctxmap_core ctxmap_io ctxmap_sim ctxmap_slam ${OpenCV_LIBS})
 ctxmap_module(pipeline DEPS ctxmap_core ctxmap_io ctxmap_sim ctxmap_viz ctxmap_slam ctxmap_eval ctxmap_perception ctxmap_association ctxmap_reasoning)
+
+# Prompt templates and the ontology are read at run time from the source tree unless the config
+# names another directory (reasoning.prompts_dir).
+target_compile_definitions(ctxmap_pipeline PUBLIC CTXMAP_PROMPTS_DIR="${PROJECT_SOURCE_DIR}/prompts")
 
 add_subdirectory(apps)
 

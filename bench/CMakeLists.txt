@@ -7,3 +7,9 @@ foreach(src ${bench_sources})
   target_compile_definitions(${name} PRIVATE CTXMAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
 endforeach()
+
+# The reasoning benchmark runs the tests' loopback fake VLM server.
+target_include_directories(bench_reasoning PRIVATE ${PROJECT_SOURCE_DIR}/tests ${HTTPLIB_INCLUDE_DIR})
+target_link_libraries(bench_reasoning PRIVATE ${HTTPLIB_LIBRARY})
+target_compile_definitions(bench_reasoning PRIVATE CPPHTTPLIB_OPENSSL_SUPPORT CPPHTTPLIB_ZLIB_SUPPORT
+                           CPPHTTPLIB_BROTLI_SUPPORT)

@@ -37,12 +37,15 @@ endforeach()
 
 # The reasoning tests run the VLM backends against a cpp-httplib server on loopback. Debian's
 # shared library is built with OpenSSL, zlib and Brotli, so the header must see the same macros.
-if(TARGET test_reasoning)
-  if(NOT HTTPLIB_INCLUDE_DIR OR NOT HTTPLIB_LIBRARY)
-    message(FATAL_ERROR "cpp-httplib not found (install libcpp-httplib-dev)")
-  endif()
-  target_include_directories(test_reasoning PRIVATE ${HTTPLIB_INCLUDE_DIR})
-  target_link_libraries(test_reasoning PRIVATE ${HTTPLIB_LIBRARY})
-  target_compile_definitions(test_reasoning PRIVATE CPPHTTPLIB_OPENSSL_SUPPORT
-                             CPPHTTPLIB_ZLIB_SUPPORT CPPHTTPLIB_BROTLI_SUPPORT)
+if(NOT HTTPLIB_INCLUDE_DIR OR NOT HTTPLIB_LIBRARY)
+  message(FATAL_ERROR "cpp-httplib not found (install libcpp-httplib-dev)")
 endif()
+# The pipeline tests run the reasoning stage against the same server.
+foreach(t test_reasoning test_pipeline)
+  if(TARGET ${t})
+    target_include_directories(${t} PRIVATE ${HTTPLIB_INCLUDE_DIR})
+    target_link_libraries(${t} PRIVATE ${HTTPLIB_LIBRARY})
+    target_compile_definitions(${t} PRIVATE CPPHTTPLIB_OPENSSL_SUPPORT
+                               CPPHTTPLIB_ZLIB_SUPPORT CPPHTTPLIB_BROTLI_SUPPORT)
+  endif()
+endforeach()

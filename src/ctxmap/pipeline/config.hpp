@@ -6,6 +6,7 @@
 
 #include "ctxmap/core/config_fields.hpp"
 #include "ctxmap/pipeline/perception_stage.hpp"
+#include "ctxmap/pipeline/reasoning_stage.hpp"
 #include "ctxmap/sim/recorder_config.hpp"
 #include "ctxmap/slam/occupancy_grid.hpp"
 #include "ctxmap/slam/slam_config.hpp"
@@ -18,6 +19,7 @@ struct PipelineConfig {
   slam::OccupancyGridConfig map;
   PerceptionConfig perception;
   AssociationConfig association;
+  ReasoningConfig reasoning;
 };
 
 template <class V>
@@ -27,6 +29,7 @@ void visit_fields(V& v, PipelineConfig& c) {
   v.section("map", c.map, "the occupancy grid and point map built from the final poses");
   v.section("perception", c.perception, "keyframes, segmentation, point-to-pixel projection");
   v.section("association", c.association, "instance clustering of the masks' footprints");
+  v.section("reasoning", c.reasoning, "VLM reasoning: class and movability of each object");
 }
 
 // Reads a config file; keys not given keep their defaults, unknown keys are an error.

@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <map>
@@ -229,6 +230,36 @@ association::FreeSpaceGrid free_space_of(const io::MapServerMap& map) {
   return g;
 }
 
+std::vector<association::Cluster> read_clusters(const fs::path& path, double* resolution) {
+  json doc;
+  try {
+    doc = json::parse(io::read_file(path));
+  } catch (const json::exception& e) {
+    throw core::Error(std::string("not valid JSON: ") + e.what(), {path.string(), 0, ""});
+  }
+  if (!doc.is_object() || doc.value("format", "") != "ctxmap-clusters" || doc.value("format_version", 0) != 1)
+    throw core::Error("not a ctxmap-clusters file of format_version 1", {path.string(), 0, "format"});
+  std::vector<association::Cluster> out;
+  try {
+    if (resolution) *resolution = doc.value("resolution", 0.05);
+    for (const auto& c : doc.at("clusters")) {
+      association::Cluster cl;
+      cl.id = c.at("id").get<int>();
+      cl.gt_instance = c.value("gt_instance", -1);
+      for (const auto& m : c.at("members")) cl.observations.push_back(m.at("observation").get<int>());
+      if (c.contains("footprint"))
+        for (const auto& cell : c.at("footprint"))
+          cl.footprint.push_back(association::cell_key(cell.at(0).get<int>(), cell.at(1).get<int>()));
+      std::sort(cl.footprint.begin(), cl.footprint.end());
+      out.push_back(std::move(cl));
+    }
+  } catch (const json::exception& e) {
+    throw core::Error(std::string("malformed cluster: ") + e.what(),
+                      {path.string(), 0, "clusters[" + std::to_string(out.size()) + "]"});
+  }
+  return out;
+}
+
 ClusterStageSummary run_cluster_stage(const AssociationConfig& config, const fs::path& run) {
   const auto start = std::chrono::steady_clock::now();
   std::vector<association::Observation> observations = read_observations(run / "observations.json");
@@ -251,11 +282,16 @@ ClusterStageSummary run_cluster_stage(const AssociationConfig& config, const fs:
       for (const auto& p : o.points) sum += p, ++n;
     }
     const core::Vec2 centroid = n ? core::Vec2(sum / double(n)) : core::Vec2::Zero();
+    json cells = json::array();
+    for (std::int64_t key : c.footprint) cells.push_back({association::cell_x(key), association::cell_y(key)});
     list.push_back({{"id", c.id}, {"members", members}, {"footprint_cells", c.footprint.size()},
-                    {"centroid", {centroid.x(), centroid.y()}}, {"gt_instance", c.gt_instance}});
+                    {"centroid", {centroid.x(), centroid.y()}}, {"gt_instance", c.gt_instance},
+                    {"footprint", cells}});
   }
+  // footprint: cells (floor(x / resolution), floor(y / resolution)) of the members' points, map frame.
   const json doc = {{"format", "ctxmap-clusters"}, {"format_version", 1}, {"backend", config.backend},
-                    {"iou_threshold", config.clustering.iou_threshold}, {"clusters", list}};
+                    {"iou_threshold", config.clustering.iou_threshold},
+                    {"resolution", config.clustering.resolution}, {"clusters", list}};
   io::write_file_atomic(run / "clusters.json", doc.dump(2) + "\n");
   ClusterStageSummary s;
   s.observations = static_cast<int>(observations.size());

@@ -76,5 +76,9 @@ ClusterStageSummary run_cluster_stage(const AssociationConfig& config, const std
 void write_observations(const std::filesystem::path& path,
                         const std::vector<association::Observation>& observations);
 std::vector<association::Observation> read_observations(const std::filesystem::path& path);
+// clusters.json back: ids, member observation ids, gt_instance and footprint (when written);
+// `resolution`, when given, receives the footprint cell size. Errors name the file and cluster.
+std::vector<association::Cluster> read_clusters(const std::filesystem::path& path,
+                                                double* resolution = nullptr);
 
 }  // namespace ctxmap::pipeline

@@ -1,0 +1,123 @@
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <iostream>
+
+#include <opencv2/imgproc.hpp>
+
+#include "commands.hpp"
+#include "ctxmap/core/error.hpp"
+#include "ctxmap/io/recording.hpp"
+#include "ctxmap/pipeline/config.hpp"
+#include "ctxmap/pipeline/reasoning_stage.hpp"
+#include "ctxmap/reasoning/answer_parser.hpp"
+#include "ctxmap/reasoning/ontology.hpp"
+#include "ctxmap/reasoning/prompt.hpp"
+
+namespace ctxmap::app {
+
+namespace {
+
+struct BackendFlags {
+  std::string backend, model, base_url, api_key_env;
+};
+
+void add_backend_flags(CLI::App* cmd, BackendFlags& f) {
+  cmd->add_option("--backend", f.backend, "openai | gemini | oracle (default: the config's)")
+      ->check(CLI::IsMember({"openai", "gemini", "oracle"}));
+  cmd->add_option("--model", f.model, "model name, e.g. gpt-4o or gemini-2.0-flash");
+  cmd->add_option("--base-url", f.base_url,
+                  "API base URL (OpenAI-compatible servers: vLLM, llama.cpp, Ollama's /v1)");
+  cmd->add_option("--api-key-env", f.api_key_env,
+                  "environment variable holding the API key (the key itself is never a flag)");
+}
+
+void apply(const BackendFlags& f, reasoning::BackendConfig& b) {
+  if (!f.backend.empty()) b.backend = f.backend;
+  if (!f.model.empty()) b.model = f.model;
+  if (!f.base_url.empty()) b.base_url = f.base_url;
+  if (!f.api_key_env.empty()) b.api_key_env = f.api_key_env;
+}
+
+}  // namespace
+
+void register_reason(CLI::App& app) {
+  struct Args {
+    std::string recording, run, config, prompt, views;
+    BackendFlags backend;
+  };
+  auto args = std::make_shared<Args>();
+  auto* cmd = app.add_subcommand(
+      "reason", "Ask a VLM for each object's class and movability (one multi-view query per cluster)");
+  cmd->add_option("--recording", args->recording, "recording directory (images, ground truth)")
+      ->required();
+  cmd->add_option("--run", args->run, "run directory (reads clusters.json, observations.json, masks/)")
+      ->required();
+  cmd->add_option("--config", args->config, "pipeline configuration (section reasoning)");
+  add_backend_flags(cmd, args->backend);
+  cmd->add_option("--prompt", args->prompt, "direct | cot")->check(CLI::IsMember({"direct", "cot"}));
+  cmd->add_option("--views", args->views, "multi | single")->check(CLI::IsMember({"multi", "single"}));
+  cmd->callback([args] {
+    pipeline::PipelineConfig config =
+        args->config.empty() ? pipeline::PipelineConfig{} : pipeline::load_config(args->config);
+    apply(args->backend, config.reasoning.backend);
+    if (!args->prompt.empty()) config.reasoning.prompt = args->prompt;
+    if (!args->views.empty()) config.reasoning.views.views = args->views;
+    const io::Recording rec = io::Recording::open(args->recording);
+    const auto s = pipeline::run_reason_stage(rec, config.reasoning, args->run);
+    std::cout << fmt::format(
+        "reason: {} objects: {} answered, {} unknown, {} failed; {} cache hits, {} requests, "
+        "{} tokens in, {} out; {:.1f} s\n",
+        s.objects, s.answered, s.unknown, s.failed, s.cache_hits, s.requests, s.tokens_in,
+        s.tokens_out, s.wall_s);
+  });
+
+  auto cargs = std::make_shared<Args>();
+  auto* check = app.add_subcommand(
+      "vlm-check", "One small request to confirm an endpoint works and answers in the format");
+  check->add_option("--config", cargs->config, "pipeline configuration (section reasoning)");
+  add_backend_flags(check, cargs->backend);
+  check->callback([cargs] {
+    pipeline::PipelineConfig config =
+        cargs->config.empty() ? pipeline::PipelineConfig{} : pipeline::load_config(cargs->config);
+    apply(cargs->backend, config.reasoning.backend);
+    auto& rc = config.reasoning;
+    if (rc.backend.backend == "oracle")
+      throw core::Error("vlm-check talks to a model: pass --backend openai|gemini (and --model)");
+    const std::string prompts = rc.prompts_dir.empty() ? CTXMAP_PROMPTS_DIR : rc.prompts_dir;
+    const auto ontology = reasoning::load_ontology(prompts + "/ontology.yaml");
+    // A picture anyone can name: an orange box on a grey floor, in the green mask of a view.
+    cv::Mat image(240, 320, CV_8UC3, cv::Scalar(150, 150, 150));
+    cv::rectangle(image, {110, 80}, {210, 170}, cv::Scalar(60, 120, 200), cv::FILLED);
+    cv::Mat mask = cv::Mat::zeros(image.size(), CV_8UC1);
+    cv::rectangle(mask, {110, 80}, {210, 170}, cv::Scalar(255), cv::FILLED);
+    reasoning::VlmRequest request;
+    request.model = rc.backend.model;
+    request.timeout_s = rc.backend.timeout_s;
+    request.jpeg_images.push_back(reasoning::encode_jpeg(
+        reasoning::render_composite(image, mask, cv::Rect(110, 80, 101, 91), rc.composite),
+        rc.composite.jpeg_quality));
+    request.prompt = reasoning::render_prompt(
+        reasoning::load_prompt_template(prompts + "/" + rc.prompt + "_json.txt"), ontology, 1);
+    if (rc.backend.structured_output) request.schema = reasoning::answer_schema(ontology);
+    const auto backend = reasoning::make_http_backend(rc.backend);
+    const auto q = reasoning::query_with_retries(*backend, request, rc.retry, 1);
+    if (!q.reply)
+      throw core::Error(fmt::format("vlm-check: {} {} failed after {} attempt(s): {}",
+                                    rc.backend.backend, rc.backend.model, q.attempts, q.error));
+    const auto answer = reasoning::parse_answer(q.reply->text, ontology);
+    std::cout << fmt::format("vlm-check: {} {} answered in {:.1f} s ({} tokens in, {} out)\n",
+                             rc.backend.backend, rc.backend.model, q.latency_s,
+                             q.reply->tokens_in, q.reply->tokens_out);
+    std::cout << "  raw: " << q.reply->text << "\n";
+    std::cout << fmt::format("  parsed: class '{}', movability {}, status {}{}\n",
+                             answer.object_class, core::to_string(answer.movability),
+                             reasoning::to_string(answer.status),
+                             answer.reason.empty() ? "" : " (" + answer.reason + ")");
+    if (answer.status != reasoning::AnswerStatus::kOk)
+      throw core::Error("vlm-check: the endpoint answered, but not in the requested format");
+  });
+}
+
+}  // namespace ctxmap::app
