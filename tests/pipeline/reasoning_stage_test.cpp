@@ -242,5 +242,33 @@ TEST(ReasoningStage, CacheRerunAndKeyAppearsNowhere) {
   ::unsetenv("CTXMAP_TEST_OPENAI_KEY");
 }
 
+std::pair<int, std::string> run_cli(const std::string& args) {
+  std::string printed;
+  int rc = -1;
+  if (FILE* p = ::popen((std::string(CTXMAP_BINARY) + " " + args + " 2>&1").c_str(), "r")) {
+    char buf[512];
+    while (std::fgets(buf, sizeof buf, p)) printed += buf;
+    rc = ::pclose(p);
+  }
+  return {rc, printed};
+}
+
+TEST(VlmCheck, OneRequestInTheFormatOrAClearFailure) {
+  FakeVlmServer server;
+  server.expect_schema = true;
+  server.push({.body = answer("box", "movable")});
+  server.push({.body = "I cannot tell."});
+  const std::string args = "vlm-check --backend openai --model gpt-test --base-url " +
+                           server.openai_base_url() + " --api-key-env CTXMAP_TEST_UNSET_KEY";
+  const auto [ok_rc, ok_out] = run_cli(args);
+  EXPECT_EQ(ok_rc, 0) << ok_out;
+  EXPECT_NE(ok_out.find("status ok"), std::string::npos) << ok_out;
+  const auto [bad_rc, bad_out] = run_cli(args);
+  EXPECT_NE(bad_rc, 0) << bad_out;
+  EXPECT_NE(bad_out.find("not in the requested format"), std::string::npos) << bad_out;
+  EXPECT_EQ(server.request_count(), 2);
+  EXPECT_TRUE(server.violations().empty()) << server.violations().front();
+}
+
 }  // namespace
 }  // namespace ctxmap::pipeline
