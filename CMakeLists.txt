@@ -41,8 +41,9 @@ ctxmap_module(eval DEPS ctxmap_core ctxmap_io ctxmap_slam)
 ctxmap_module(perception DEPS ctxmap_core ctxmap_io ${OpenCV_LIBS} TBB::tbb)
 ctxmap_module(association DEPS ctxmap_core ctxmap_io)
 ctxmap_module(reasoning DEPS ctxmap_core ctxmap_io ctxmap_perception ctxmap_association ${OpenCV_LIBS} yaml-cpp nlohmann_json::nlohmann_json CURL::libcurl OpenSSL::Crypto)
-ctxmap_module(viz DEPS ctxmap_core ctxmap_io ctxmap_sim ctxmap_slam ${OpenCV_LIBS})
-ctxmap_module(pipeline DEPS ctxmap_core ctxmap_io ctxmap_sim ctxmap_viz ctxmap_slam ctxmap_eval ctxmap_perception ctxmap_association ctxmap_reasoning)
+ctxmap_module(fusion DEPS ctxmap_core ctxmap_io ctxmap_association)
+ctxmap_module(viz DEPS ctxmap_core ctxmap_io ctxmap_sim ctxmap_slam ctxmap_fusion ${OpenCV_LIBS})
+ctxmap_module(pipeline DEPS ctxmap_core ctxmap_io ctxmap_sim ctxmap_viz ctxmap_slam ctxmap_eval ctxmap_perception ctxmap_association ctxmap_reasoning ctxmap_fusion)
 
 # Prompt templates and the ontology are read at run time from the source tree unless the config
 # names another directory (reasoning.prompts_dir).

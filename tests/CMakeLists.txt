@@ -31,7 +31,7 @@ function(ctxmap_test_module name)
                ENVIRONMENT "CTXMAP_DEMO_RECORDING=${CTXMAP_DEMO_RECORDING}")
 endfunction()
 
-foreach(module core io sim slam eval perception association reasoning viz pipeline apps)
+foreach(module core io sim slam eval perception association reasoning fusion viz pipeline apps)
   ctxmap_test_module(${module})
 endforeach()
 

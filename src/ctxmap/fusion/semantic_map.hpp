@@ -1,0 +1,33 @@
+#pragma once
+// The contextual semantic map: every point of the geometric map GM with a class, an instance and a
+// movability (paper, section IV-E), and the objects behind them.
+
+#include <string>
+#include <vector>
+
+#include "ctxmap/association/observation.hpp"
+#include "ctxmap/core/geometry.hpp"
+#include "ctxmap/core/semantics.hpp"
+
+namespace ctxmap::fusion {
+
+inline constexpr const char* kUnlabeled = "unlabeled";
+
+struct SemanticPoint {
+  core::Vec2 p;                        // map frame [m]
+  std::string class_name = kUnlabeled;  // as the reasoning stage answered it
+  int instance = 0;                     // cluster id; 0: no object
+  core::Movability movability = core::Movability::kUnknown;
+};
+
+// One object of the map: a cluster with the reasoning stage's answer.
+struct ObjectLabel {
+  int instance = 0;  // cluster id
+  std::string class_name = "unknown";
+  core::Movability movability = core::Movability::kUnknown;
+  std::string explanation;
+  int views = 0;                    // observations in the cluster
+  association::Footprint footprint;  // cells at `resolution`, map frame
+};
+
+}  // namespace ctxmap::fusion
