@@ -13,5 +13,6 @@ void register_slam(CLI::App& app);
 void register_trajectory_eval(CLI::App& app);
 void register_perception(CLI::App& app);
 void register_reason(CLI::App& app);
+void register_run(CLI::App& app);
 
 }  // namespace ctxmap::app

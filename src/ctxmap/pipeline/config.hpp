@@ -5,6 +5,8 @@
 #include <string>
 
 #include "ctxmap/core/config_fields.hpp"
+#include "ctxmap/pipeline/eval_stage.hpp"
+#include "ctxmap/pipeline/fusion_stage.hpp"
 #include "ctxmap/pipeline/perception_stage.hpp"
 #include "ctxmap/pipeline/reasoning_stage.hpp"
 #include "ctxmap/sim/recorder_config.hpp"
@@ -20,6 +22,8 @@ struct PipelineConfig {
   PerceptionConfig perception;
   AssociationConfig association;
   ReasoningConfig reasoning;
+  FusionStageConfig fusion;
+  EvalStageConfig eval;
 };
 
 template <class V>
@@ -30,6 +34,8 @@ void visit_fields(V& v, PipelineConfig& c) {
   v.section("perception", c.perception, "keyframes, segmentation, point-to-pixel projection");
   v.section("association", c.association, "instance clustering of the masks' footprints");
   v.section("reasoning", c.reasoning, "VLM reasoning: class and movability of each object");
+  v.section("fusion", c.fusion, "the semantic map: GM points labelled from the clusters");
+  v.section("eval", c.eval, "evaluation against ground truth (mIoU, mAcc, PQ)");
 }
 
 // Reads a config file; keys not given keep their defaults, unknown keys are an error.

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <map>
 
+#include "ctxmap/association/footprint.hpp"
 #include "ctxmap/core/error.hpp"
 #include "ctxmap/core/progress.hpp"
 #include "ctxmap/io/atomic_write.hpp"
@@ -266,6 +267,11 @@ ClusterStageSummary run_cluster_stage(const AssociationConfig& config, const fs:
   // The SLAM stage's occupancy grid, for free-space merging; without it that step is skipped.
   std::optional<association::FreeSpaceGrid> free_space;
   if (fs::exists(run / "map.yaml")) free_space = free_space_of(io::read_map_server(run / "map.yaml"));
+  // The oracle groups by ground truth but needs footprints like any other clustering.
+  if (config.backend == "oracle")
+    for (auto& o : observations)
+      o.footprint = association::make_footprint(o.points, config.clustering.resolution,
+                                                config.clustering.dilation_cells);
   std::vector<association::Cluster> clusters =
       config.backend == "oracle"
           ? association::oracle_clusters(observations, config.clustering.min_points)

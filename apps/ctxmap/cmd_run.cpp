@@ -1,0 +1,77 @@
+#include <fmt/format.h>
+
+#include <iostream>
+
+#include "commands.hpp"
+#include "ctxmap/core/error.hpp"
+#include "ctxmap/io/atomic_write.hpp"
+#include "ctxmap/io/recording.hpp"
+#include "ctxmap/pipeline/config.hpp"
+#include "ctxmap/pipeline/eval_stage.hpp"
+#include "ctxmap/pipeline/run.hpp"
+#include "ctxmap/pipeline/study.hpp"
+
+namespace ctxmap::app {
+
+void register_run(CLI::App& app) {
+  struct Args {
+    std::string recording, out, config, gt;
+    bool oracle_poses = false, oracle_fusion = false;
+    std::vector<std::string> backends;
+  };
+  auto args = std::make_shared<Args>();
+  auto* run = app.add_subcommand(
+      "run", "All stages in order (slam, segment, cluster, reason, fuse, eval); unchanged stages are "
+             "skipped, so an interrupted run resumes");
+  run->add_option("--recording", args->recording, "recording directory")->required();
+  run->add_option("--out", args->out, "run directory")->required();
+  run->add_option("--config", args->config, "pipeline configuration (ctxmap config defaults)");
+  run->add_flag("--oracle-poses", args->oracle_poses, "ground-truth poses instead of SLAM");
+  run->add_flag("--oracle-fusion", args->oracle_fusion,
+                "ground-truth instance assignment of the map points (keeps predicted attributes)");
+  run->callback([args] {
+    const pipeline::PipelineConfig config =
+        args->config.empty() ? pipeline::PipelineConfig{} : pipeline::load_config(args->config);
+    pipeline::RunOptions options;
+    options.oracle_poses = args->oracle_poses;
+    options.oracle_fusion = args->oracle_fusion;
+    const auto reports = pipeline::run_pipeline(args->recording, args->out, config, options);
+    const std::string md = std::filesystem::path(args->out) / "metrics.md";
+    if (std::filesystem::exists(md)) std::cout << "\n" << io::read_file(md);
+    std::cout << fmt::format(
+        "\nrun: wrote {0}/semantic_map.{{ply,csv,png}}, {0}/movability_map.png, {0}/objects.json, "
+        "{0}/run_summary.json\n",
+        args->out);
+  });
+
+  auto eargs = std::make_shared<Args>();
+  auto* eval = app.add_subcommand("eval", "Evaluate a run's semantic map against a recording's ground truth");
+  eval->add_option("--run", eargs->out, "run directory (semantic_map.csv, poses.csv)")->required();
+  eval->add_option("--gt", eargs->gt, "recording with ground truth")->required();
+  eval->add_option("--config", eargs->config, "pipeline configuration (section eval)");
+  eval->callback([eargs] {
+    const pipeline::PipelineConfig config =
+        eargs->config.empty() ? pipeline::PipelineConfig{} : pipeline::load_config(eargs->config);
+    const io::Recording rec = io::Recording::open(eargs->gt);
+    pipeline::run_eval_stage(rec, config.eval, eargs->out);
+    std::cout << io::read_file(std::filesystem::path(eargs->out) / "metrics.md");
+  });
+
+  auto sargs = std::make_shared<Args>();
+  auto* study = app.add_subcommand(
+      "study", "The paper's component analysis (Table II) and VLM study (Table I) on one recording");
+  study->add_option("--recording", sargs->recording, "recording with ground truth")->required();
+  study->add_option("--config", sargs->config, "pipeline configuration of the full pipeline row");
+  study->add_option("--out", sargs->out, "study directory (one run directory per row)")
+      ->default_val("study");
+  study->add_option("--vlm", sargs->backends,
+                    "backends for Table I (each with prompts direct and cot), e.g. oracle openai");
+  study->callback([sargs] {
+    const pipeline::PipelineConfig config =
+        sargs->config.empty() ? pipeline::PipelineConfig{} : pipeline::load_config(sargs->config);
+    const auto result = pipeline::run_study(sargs->recording, sargs->out, config, sargs->backends);
+    std::cout << result.markdown << fmt::format("\nstudy: wrote {0}/study.md, {0}/table2.csv\n", sargs->out);
+  });
+}
+
+}  // namespace ctxmap::app

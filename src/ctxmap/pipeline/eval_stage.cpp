@@ -1,0 +1,80 @@
+#include "ctxmap/pipeline/eval_stage.hpp"
+
+#include <map>
+#include <set>
+
+#include "ctxmap/core/error.hpp"
+#include "ctxmap/eval/gt_on_map.hpp"
+#include "ctxmap/eval/semantic_metrics.hpp"
+#include "ctxmap/fusion/map_io.hpp"
+#include "ctxmap/io/atomic_write.hpp"
+#include "ctxmap/io/map_server.hpp"
+#include "ctxmap/io/poses_csv.hpp"
+#include "ctxmap/viz/map_figure.hpp"
+#include "ctxmap/viz/semantic_figure.hpp"
+
+namespace ctxmap::pipeline {
+
+namespace fs = std::filesystem;
+
+EvalStageSummary run_eval_stage(const io::Recording& rec, const EvalStageConfig& config,
+                                const fs::path& run) {
+  const auto& gt = rec.ground_truth();
+  if (!gt || gt->poses.empty())
+    throw core::Error("evaluation needs a recording with ground truth (gt/)", {rec.dir().string(), 0, ""});
+  const auto predicted = fusion::read_semantic_csv(run / "semantic_map.csv");
+  std::vector<core::Vec2> points;
+  points.reserve(predicted.size());
+  for (const auto& p : predicted) points.push_back(p.p);
+  const core::Trajectory est = io::read_trajectory(run / "poses.csv");
+  const auto truth = eval::ground_truth_labels(points, *gt, eval::map_from_world(est, gt->poses),
+                                               config.tolerance_m);
+  const eval::SemanticMetrics m = eval::evaluate_semantic_map(predicted, truth, gt->objects);
+  io::write_file_atomic(run / "metrics.json", eval::to_json(m).dump(2) + "\n");
+  io::write_file_atomic(run / "metrics.md", eval::to_markdown(m));
+
+  // The truth drawn like a prediction, for the paper's Fig. 4 comparison.
+  std::vector<fusion::SemanticPoint> truth_points(predicted.size());
+  for (std::size_t i = 0; i < predicted.size(); ++i) {
+    truth_points[i].p = predicted[i].p;
+    if (truth[i].void_point) continue;
+    truth_points[i].class_name = truth[i].class_name;
+    truth_points[i].instance = truth[i].instance;
+    truth_points[i].movability = truth[i].movability;
+  }
+  // Wrong objects: predicted instances whose class is not their points' majority true class.
+  std::map<int, std::map<std::string, int>> classes_of;
+  std::map<int, std::string> predicted_class;
+  for (std::size_t i = 0; i < predicted.size(); ++i) {
+    if (predicted[i].instance <= 0) continue;
+    predicted_class[predicted[i].instance] = predicted[i].class_name;
+    ++classes_of[predicted[i].instance][truth[i].void_point ? std::string() : truth[i].class_name];
+  }
+  std::map<std::string, std::vector<std::string>> aliases;
+  for (const auto& o : gt->objects) aliases[eval::normalize_class(o.class_name)] = o.aliases;
+  viz::SemanticFigureOptions options;
+  for (const auto& [instance, votes] : classes_of) {
+    std::string majority;
+    int best = 0;
+    for (const auto& [c, n] : votes)
+      if (n > best) majority = c, best = n;
+    if (majority.empty()) continue;
+    const std::string pred = eval::normalize_class(predicted_class[instance]);
+    bool ok = pred == eval::normalize_class(majority);
+    for (const auto& a : aliases[eval::normalize_class(majority)]) ok = ok || pred == eval::normalize_class(a);
+    if (!ok) options.wrong_instances.insert(instance);
+  }
+  for (const auto& c : m.predicted_classes_absent_from_gt) options.absent_from_gt.insert(c);
+  const io::MapServerMap grid = io::read_map_server(run / "map.yaml");
+  viz::write_png(run / "semantic_map_vs_gt.png",
+                 viz::side_by_side(viz::render_semantic_map(grid, predicted, options),
+                                   viz::render_semantic_map(grid, truth_points, {}), "prediction",
+                                   "ground truth"));
+  viz::write_png(run / "movability_map_vs_gt.png",
+                 viz::side_by_side(viz::render_movability_map(grid, predicted, options),
+                                   viz::render_movability_map(grid, truth_points, {}), "prediction",
+                                   "ground truth"));
+  return {eval::to_json(m)};
+}
+
+}  // namespace ctxmap::pipeline

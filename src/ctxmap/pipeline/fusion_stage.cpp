@@ -1,0 +1,221 @@
+#include "ctxmap/pipeline/fusion_stage.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <iterator>
+#include <map>
+#include <sstream>
+#include <unordered_map>
+
+#include "ctxmap/core/error.hpp"
+#include "ctxmap/eval/gt_on_map.hpp"
+#include "ctxmap/eval/semantic_metrics.hpp"
+#include "ctxmap/fusion/fusion.hpp"
+#include "ctxmap/fusion/map_io.hpp"
+#include "ctxmap/io/atomic_write.hpp"
+#include "ctxmap/io/map_server.hpp"
+#include "ctxmap/io/poses_csv.hpp"
+#include "ctxmap/pipeline/perception_stage.hpp"
+#include "ctxmap/slam/map_export.hpp"
+#include "ctxmap/viz/map_figure.hpp"
+#include "ctxmap/viz/semantic_figure.hpp"
+
+namespace ctxmap::pipeline {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+struct Answer {
+  std::string class_name = "unknown";
+  core::Movability movability = core::Movability::kUnknown;
+  std::string explanation;
+};
+
+std::unordered_map<int, Answer> read_answers(const fs::path& path) {
+  std::unordered_map<int, Answer> out;
+  std::istringstream in(io::read_file(path));
+  int line_no = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++line_no;
+    if (line.empty()) continue;
+    try {
+      const json r = json::parse(line);
+      Answer a;
+      a.class_name = r.at("object_class").get<std::string>();
+      a.movability = core::parse_movability(r.at("movability").get<std::string>()).value_or(core::Movability::kUnknown);
+      a.explanation = r.value("short_explanation", "");
+      out[r.at("cluster").get<int>()] = a;
+    } catch (const std::exception& e) {
+      throw core::Error(std::string("malformed reasoning record: ") + e.what(), {path.string(), line_no, ""});
+    }
+  }
+  return out;
+}
+
+// The footprint plus every cell whose centre lies inside the convex hull of its cells' centres:
+// the laser sees an object's faces from the keyframes only, the GM holds what all scans hit, and
+// objects are compact, so the parts between the faces seen are the object's too.
+association::Footprint filled(const association::Footprint& cells) {
+  if (cells.size() < 3) return cells;
+  std::vector<core::Vec2> centres;
+  for (auto key : cells) centres.emplace_back(association::cell_x(key), association::cell_y(key));
+  const auto hull = fusion::convex_hull(centres);
+  if (hull.size() < 3) return cells;
+  double x0 = hull[0].x(), x1 = x0, y0 = hull[0].y(), y1 = y0;
+  for (const auto& p : hull) x0 = std::min(x0, p.x()), x1 = std::max(x1, p.x()), y0 = std::min(y0, p.y()), y1 = std::max(y1, p.y());
+  association::Footprint out = cells;
+  for (int x = static_cast<int>(x0); x <= static_cast<int>(x1); ++x)
+    for (int y = static_cast<int>(y0); y <= static_cast<int>(y1); ++y) {
+      bool inside = true;
+      for (std::size_t e = 0; e < hull.size() && inside; ++e) {
+        const core::Vec2& a = hull[e];
+        const core::Vec2& b = hull[(e + 1) % hull.size()];
+        inside = (b.x() - a.x()) * (y - a.y()) - (b.y() - a.y()) * (x - a.x()) >= -1e-9;
+      }
+      if (inside) out.push_back(association::cell_key(x, y));
+    }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
+// Clusters the reasoning stage named alike whose footprints come within `reach` cells of each other
+// are one object seen in pieces (a rack's two faces, a conveyor's two sides): the VLM's view of
+// the whole object joins what the 2D footprints could not.
+std::vector<fusion::ObjectLabel> merge_alike(std::vector<fusion::ObjectLabel> objects, int reach) {
+  if (reach < 0 || objects.size() < 2) return objects;
+  std::vector<std::size_t> parent(objects.size());
+  for (std::size_t i = 0; i < parent.size(); ++i) parent[i] = i;
+  auto find = [&](std::size_t x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  };
+  std::unordered_map<std::int64_t, std::vector<std::size_t>> owners;
+  for (std::size_t i = 0; i < objects.size(); ++i)
+    for (auto key : objects[i].footprint) owners[key].push_back(i);
+  auto alike = [&](std::size_t a, std::size_t b) {
+    return objects[a].class_name != "unknown" &&
+           eval::normalize_class(objects[a].class_name) == eval::normalize_class(objects[b].class_name);
+  };
+  for (std::size_t i = 0; i < objects.size(); ++i)
+    for (auto key : objects[i].footprint)
+      for (int dx = -reach; dx <= reach; ++dx)
+        for (int dy = -reach; dy <= reach; ++dy) {
+          const auto it = owners.find(association::cell_key(association::cell_x(key) + dx, association::cell_y(key) + dy));
+          if (it == owners.end()) continue;
+          for (std::size_t j : it->second)
+            if (j != i && find(i) != find(j) && alike(i, j)) parent[find(j)] = find(i);
+        }
+  std::map<std::size_t, fusion::ObjectLabel> merged;
+  for (std::size_t i = 0; i < objects.size(); ++i) {
+    auto [it, fresh] = merged.try_emplace(find(i), objects[i]);
+    if (fresh) continue;
+    fusion::ObjectLabel& m = it->second;
+    m.instance = std::min(m.instance, objects[i].instance);
+    m.views += objects[i].views;
+    association::Footprint u;
+    std::set_union(m.footprint.begin(), m.footprint.end(), objects[i].footprint.begin(),
+                   objects[i].footprint.end(), std::back_inserter(u));
+    m.footprint = std::move(u);
+  }
+  std::vector<fusion::ObjectLabel> out;
+  for (auto& [root, o] : merged) out.push_back(std::move(o));
+  std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.instance < b.instance; });
+  return out;
+}
+
+}  // namespace
+
+FuseStageSummary run_fuse_stage(const FusionStageConfig& config, const fs::path& run,
+                                const io::Recording* oracle, bool truth_attributes) {
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<core::Vec2> gm;
+  for (const auto& p : slam::read_gm_points(run / "gm_points.csv")) gm.push_back(p.p);
+  double resolution = 0.05;
+  const auto clusters = read_clusters(run / "clusters.json", &resolution);
+  const auto answers = read_answers(run / "reasoning.jsonl");
+  std::vector<fusion::ObjectLabel> objects;
+  for (const auto& c : clusters) {
+    fusion::ObjectLabel o;
+    o.instance = c.id;
+    if (const auto it = answers.find(c.id); it != answers.end()) {
+      o.class_name = it->second.class_name;
+      o.movability = it->second.movability;
+      o.explanation = it->second.explanation;
+    }
+    o.views = static_cast<int>(c.observations.size());
+    o.footprint = c.footprint;
+    objects.push_back(std::move(o));
+  }
+  objects = merge_alike(std::move(objects), config.merge_alike_cells);
+  if (config.fill_hull)
+    for (auto& o : objects) o.footprint = filled(o.footprint);
+  std::vector<fusion::SemanticPoint> points = fusion::fuse(gm, objects, resolution, config.tolerance_cells);
+
+  if (oracle) {
+    const auto& gt = oracle->ground_truth();
+    if (!gt || gt->poses.empty()) throw core::Error("oracle fusion needs ground truth", {oracle->dir().string(), 0, ""});
+    const core::Trajectory est = io::read_trajectory(run / "poses.csv");
+    const auto labels = eval::ground_truth_labels(gm, *gt, eval::map_from_world(est, gt->poses),
+                                                  config.oracle_tolerance_m);
+    // Attributes for each true instance: the predicted object holding most of its points.
+    std::map<int, std::map<int, int>> votes;
+    for (std::size_t i = 0; i < points.size(); ++i)
+      if (!labels[i].void_point && points[i].instance > 0) ++votes[labels[i].instance][points[i].instance];
+    std::unordered_map<int, const fusion::ObjectLabel*> object_of;
+    for (const auto& o : objects) object_of[o.instance] = &o;
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      fusion::SemanticPoint& p = points[i];
+      if (labels[i].void_point) {
+        p = {p.p, fusion::kUnlabeled, 0, core::Movability::kUnknown};
+        continue;
+      }
+      p.instance = labels[i].instance;
+      p.class_name = "unknown";
+      p.movability = core::Movability::kUnknown;
+      if (truth_attributes) {
+        p.class_name = labels[i].class_name;
+        p.movability = labels[i].movability;
+        continue;
+      }
+      const auto v = votes.find(labels[i].instance);
+      if (v == votes.end()) continue;
+      int best = 0, count = 0;
+      for (const auto& [instance, n] : v->second)
+        if (n > count) best = instance, count = n;
+      p.class_name = object_of.at(best)->class_name;
+      p.movability = object_of.at(best)->movability;
+    }
+    // Objects are the true instances now.
+    std::map<int, fusion::ObjectLabel> by_instance;
+    for (const auto& p : points) {
+      if (p.instance <= 0) continue;
+      auto& o = by_instance[p.instance];
+      o.instance = p.instance;
+      o.class_name = p.class_name;
+      o.movability = p.movability;
+    }
+    objects.clear();
+    for (auto& [id, o] : by_instance) objects.push_back(std::move(o));
+  }
+
+  fusion::write_semantic_ply(run / "semantic_map.ply", points, fusion::class_table(points));
+  fusion::write_semantic_csv(run / "semantic_map.csv", points);
+  fusion::write_objects_json(run / "objects.json", fusion::summarize_objects(points, objects, resolution));
+  const io::MapServerMap grid = io::read_map_server(run / "map.yaml");
+  viz::write_png(run / "semantic_map.png", viz::render_semantic_map(grid, points, {}));
+  viz::write_png(run / "movability_map.png", viz::render_movability_map(grid, points, {}));
+
+  FuseStageSummary s;
+  s.points = points.size();
+  for (const auto& p : points) s.labelled_points += p.instance > 0;
+  s.objects = static_cast<int>(objects.size());
+  s.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return s;
+}
+
+}  // namespace ctxmap::pipeline
