@@ -318,6 +318,11 @@ ReasonStageSummary run_reason_stage(const io::Recording& rec, const ReasoningCon
           std::lock_guard lock(error_mutex);
           if (!first_error) first_error = e;
           next = clusters.size();  // input errors are the run's, not the object's: stop
+        } catch (const std::exception& e) {
+          // Anything else (OpenCV on a damaged image, allocation) must not escape a thread.
+          std::lock_guard lock(error_mutex);
+          if (!first_error) first_error = core::Error(fmt::format("cluster {}: {}", clusters[k].id, e.what()));
+          next = clusters.size();
         }
         progress.tick();
       }
