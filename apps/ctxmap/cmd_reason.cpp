@@ -104,8 +104,8 @@ void register_reason(CLI::App& app) {
     const auto backend = reasoning::make_http_backend(rc.backend);
     const auto q = reasoning::query_with_retries(*backend, request, rc.retry, 1);
     if (!q.reply)
-      throw core::Error(fmt::format("vlm-check: {} {} failed after {} attempt(s): {}",
-                                    rc.backend.backend, rc.backend.model, q.attempts, q.error));
+      throw core::Error(fmt::format("vlm-check: {} {} failed: {}", rc.backend.backend,
+                                    rc.backend.model, q.error));
     const auto answer = reasoning::parse_answer(q.reply->text, ontology);
     std::cout << fmt::format("vlm-check: {} {} answered in {:.1f} s ({} tokens in, {} out)\n",
                              rc.backend.backend, rc.backend.model, q.latency_s,

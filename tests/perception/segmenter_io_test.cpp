@@ -66,7 +66,7 @@ TEST(SegmenterMaskIo, FileRoundTripAndErrorsNameField) {
   cv::rectangle(a, cv::Rect(5, 6, 10, 7), cv::Scalar(255), cv::FILLED);
   cv::Mat b = cv::Mat::zeros(30, 40, CV_8UC1);
   cv::circle(b, {30, 20}, 5, cv::Scalar(255), cv::FILLED);
-  FrameMasks f{12, 40, 30, {make_mask(a), make_mask(b)}};
+  FrameMasks f{12, 40, 30, {make_mask(a), make_mask(b)}, {}};
   f.masks[0].score = 0.25;
   f.masks[1].gt_instance = 42;
   const fs::path p = dir / "masks" / "000012.json";

@@ -104,7 +104,7 @@ int get_int(const nlohmann::json& obj, const char* key, const std::string& file,
 
 }  // namespace
 
-FrameMasks frame_masks_from_json(std::string_view text, const std::string& file) {
+FrameMasks frame_masks_from_json(std::string_view text, const std::string& file, bool decode) {
   nlohmann::json doc;
   try {
     doc = nlohmann::json::parse(text);
@@ -144,6 +144,15 @@ FrameMasks frame_masks_from_json(std::string_view text, const std::string& file)
         fail(file, cpath, "expected non-negative integer run lengths");
       rle.counts.push_back(c.get<std::uint32_t>());
     }
+    if (!decode) {
+      std::uint64_t total = 0;
+      for (std::uint32_t c : rle.counts) total += c;
+      if (total != static_cast<std::uint64_t>(f.width) * f.height)
+        fail(file, cpath, "run lengths add up to " + std::to_string(total) + ", not width x height");
+      f.rles.push_back(std::move(rle));
+      f.masks.push_back(std::move(m));
+      continue;
+    }
     try {
       m.bitmap = decode_rle(rle);
     } catch (const core::Error& e) {
@@ -165,8 +174,8 @@ void write_frame_masks(const std::filesystem::path& path, const FrameMasks& fram
   io::write_file_atomic(path, frame_masks_to_json(frame));
 }
 
-FrameMasks read_frame_masks(const std::filesystem::path& path) {
-  return frame_masks_from_json(io::read_file(path), path.string());
+FrameMasks read_frame_masks(const std::filesystem::path& path, bool decode) {
+  return frame_masks_from_json(io::read_file(path), path.string(), decode);
 }
 
 }  // namespace ctxmap::perception

@@ -36,15 +36,20 @@ struct FrameMasks {
   int width = 0;
   int height = 0;
   std::vector<Mask> masks;
+  // Read without decoding: each mask's RLE (masks[i] then has no bitmap); empty otherwise.
+  std::vector<Rle> rles;
 };
 
 std::string frame_masks_to_json(const FrameMasks& frame);
 // file names the source in errors, which also name the offending field (e.g. masks[2].rle.counts).
-// Checks that each mask decodes to the stated size, area and box.
-FrameMasks frame_masks_from_json(std::string_view text, const std::string& file);
+// Checks that each mask decodes to the stated size, area and box. With decode = false the bitmaps
+// are left out and the RLEs kept in `rles` (for readers that need few masks' pixels: they
+// decode_rle those); then only the run lengths' total is checked.
+FrameMasks frame_masks_from_json(std::string_view text, const std::string& file,
+                                 bool decode = true);
 
 // Atomic: a reader never sees a half-written file.
 void write_frame_masks(const std::filesystem::path& path, const FrameMasks& frame);
-FrameMasks read_frame_masks(const std::filesystem::path& path);
+FrameMasks read_frame_masks(const std::filesystem::path& path, bool decode = true);
 
 }  // namespace ctxmap::perception

@@ -22,6 +22,9 @@ EvalStageSummary run_eval_stage(const io::Recording& rec, const EvalStageConfig&
   const auto& gt = rec.ground_truth();
   if (!gt || gt->poses.empty())
     throw core::Error("evaluation needs a recording with ground truth (gt/)", {rec.dir().string(), 0, ""});
+  if (!fs::exists(run / "semantic_map.csv"))
+    throw core::Error("no semantic map: run `ctxmap run` (or the stages up to fusion) into it first",
+                      {(run / "semantic_map.csv").string(), 0, ""});
   const auto predicted = fusion::read_semantic_csv(run / "semantic_map.csv");
   std::vector<core::Vec2> points;
   points.reserve(predicted.size());

@@ -31,65 +31,38 @@ namespace {
 
 std::string stem(int index) { return fmt::format("{:06d}", index); }
 
-// What view selection and the cache key need of a keyframe's masks, without decoding any bitmap:
-// a cache hit then costs no image decoding or rendering at all.
-struct MaskInfo {
-  cv::Rect box;
-  int area = 0;
-  double score = 0.0;
-  std::vector<std::uint32_t> counts;  // RLE, decoded only for views that are rendered
-};
-struct FrameInfo {
-  int width = 0, height = 0;
-  std::vector<MaskInfo> masks;
-};
-
-// Keyframe masks (light), read once each and shared by the workers.
+// Keyframe masks without their bitmaps (view selection and the cache key need boxes, areas and
+// RLEs only: a cache hit then decodes and renders nothing), read once each and shared by the
+// workers.
 class MaskStore {
  public:
   explicit MaskStore(fs::path dir) : dir_(std::move(dir)) {}
-  std::shared_ptr<const FrameInfo> get(int frame) {
+  std::shared_ptr<const perception::FrameMasks> get(int frame) {
     {
       std::lock_guard lock(mutex_);
       if (auto it = frames_.find(frame); it != frames_.end()) return it->second;
     }
-    const fs::path path = dir_ / (stem(frame) + ".json");
-    auto info = std::make_shared<FrameInfo>();
-    try {
-      const json doc = json::parse(io::read_file(path));
-      info->width = doc.at("width").get<int>();
-      info->height = doc.at("height").get<int>();
-      for (const auto& m : doc.at("masks")) {
-        MaskInfo mi;
-        const auto& b = m.at("box");
-        mi.box = cv::Rect(b.at(0).get<int>(), b.at(1).get<int>(), b.at(2).get<int>(), b.at(3).get<int>());
-        mi.area = m.at("area").get<int>();
-        mi.score = m.at("score").get<double>();
-        mi.counts = m.at("rle").at("counts").get<std::vector<std::uint32_t>>();
-        info->masks.push_back(std::move(mi));
-      }
-    } catch (const json::exception& e) {
-      throw core::Error(std::string("malformed mask file: ") + e.what(), {path.string(), 0, ""});
-    }
+    auto masks = std::make_shared<const perception::FrameMasks>(
+        perception::read_frame_masks(dir_ / (stem(frame) + ".json"), false));
     std::lock_guard lock(mutex_);
-    return frames_.try_emplace(frame, std::move(info)).first->second;
+    return frames_.try_emplace(frame, std::move(masks)).first->second;
   }
 
  private:
   fs::path dir_;
   std::mutex mutex_;
-  std::unordered_map<int, std::shared_ptr<const FrameInfo>> frames_;
+  std::unordered_map<int, std::shared_ptr<const perception::FrameMasks>> frames_;
 };
 
 // A view's content address: the image file's bytes, the mask and how the composite is drawn
 // determine the composite's pixels.
-std::string view_address(const fs::path& image_file, const MaskInfo& m,
-                         const reasoning::CompositeConfig& c) {
+std::string view_address(const fs::path& image_file, const perception::Mask& m,
+                         const perception::Rle& rle, const reasoning::CompositeConfig& c) {
   reasoning::Sha256 h;
   h.add(io::read_file(image_file));
   h.add(fmt::format("{} {} {} {}", m.box.x, m.box.y, m.box.width, m.box.height));
   std::string counts;
-  for (std::uint32_t n : m.counts) counts += std::to_string(n) + ",";
+  for (std::uint32_t n : rle.counts) counts += std::to_string(n) + ",";
   h.add(counts);
   h.add(fmt::format("{} {} {} {} {}", c.max_side, c.jpeg_quality, c.crop_padding, c.mask_alpha,
                     c.outline_px));
@@ -172,6 +145,9 @@ ReasonStageSummary run_reason_stage(const io::Recording& rec, const ReasoningCon
                                     const fs::path& run) {
   const auto start = std::chrono::steady_clock::now();
   if (config.max_in_flight < 1) throw core::Error("reasoning.max_in_flight must be at least 1");
+  if (!fs::exists(run / "clusters.json"))
+    throw core::Error("no clusters: run `ctxmap segment` and `ctxmap cluster` into it first",
+                      {(run / "clusters.json").string(), 0, ""});
   const std::vector<association::Observation> observations = read_observations(run / "observations.json");
   const std::vector<association::Cluster> clusters = read_clusters(run / "clusters.json");
   const fs::path prompts = prompts_dir_of(config);
@@ -226,7 +202,7 @@ ReasonStageSummary run_reason_stage(const io::Recording& rec, const ReasoningCon
       const association::Observation& o = *it->second;
       const auto frame_masks = masks.get(o.frame);
       if (o.mask < 0 || o.mask >= static_cast<int>(frame_masks->masks.size())) continue;
-      const MaskInfo& m = frame_masks->masks[static_cast<std::size_t>(o.mask)];
+      const perception::Mask& m = frame_masks->masks[static_cast<std::size_t>(o.mask)];
       reasoning::ViewCandidate v;
       v.observation = o.id;
       v.frame = o.frame;
@@ -250,7 +226,7 @@ ReasonStageSummary run_reason_stage(const io::Recording& rec, const ReasoningCon
     // are only made when the cache has no answer.
     struct Selected {
       std::size_t row;
-      std::shared_ptr<const FrameInfo> frame;
+      std::shared_ptr<const perception::FrameMasks> frame;
       int mask;
     };
     std::vector<Selected> selected;
@@ -261,8 +237,9 @@ ReasonStageSummary run_reason_stage(const io::Recording& rec, const ReasoningCon
       if (row == row_of_frame.end() || rec.frames()[row->second].image.empty())
         throw core::Error(fmt::format("cluster {}: frame {} has no image in the recording", c.id, v.frame));
       auto frame = masks.get(v.frame);
-      addresses += view_address(rec.dir() / rec.frames()[row->second].image,
-                                frame->masks[static_cast<std::size_t>(v.mask)], config.composite);
+      const auto m = static_cast<std::size_t>(v.mask);
+      addresses += view_address(rec.dir() / rec.frames()[row->second].image, frame->masks[m],
+                                frame->rles[m], config.composite);
       selected.push_back({row->second, std::move(frame), v.mask});
       r.views.push_back({v.observation, v.frame, v.mask});
     }
@@ -279,8 +256,9 @@ ReasonStageSummary run_reason_stage(const io::Recording& rec, const ReasoningCon
       r.latency_s = hit->latency_s;
     } else {
       for (const Selected& v : selected) {
-        const MaskInfo& m = v.frame->masks[static_cast<std::size_t>(v.mask)];
-        const cv::Mat bitmap = perception::decode_rle({v.frame->width, v.frame->height, m.counts});
+        const auto k = static_cast<std::size_t>(v.mask);
+        const perception::Mask& m = v.frame->masks[k];
+        const cv::Mat bitmap = perception::decode_rle(v.frame->rles[k]);
         request.jpeg_images.push_back(reasoning::encode_jpeg(
             reasoning::render_composite(rec.load_image(v.row), bitmap, m.box, config.composite),
             config.composite.jpeg_quality));

@@ -64,19 +64,11 @@ VlmAttempt GeminiBackend::attempt(const VlmRequest& request) const {
   std::vector<std::string> headers;
   if (!api_key_.empty()) headers.push_back("x-goog-api-key: " + api_key_);
   const std::string url = config_.base_url + "/models/" + request.model + ":generateContent";
-  const HttpResponse response = post_json(url, headers, request_body(request), request.timeout_s);
-  if (response.status < 200 || response.status > 299)
-    return failed_attempt(response, name(), api_key_);
-
-  VlmAttempt a;
-  a.http_status = response.status;
-  const auto fail = [&](const std::string& what) {
-    a.error = name() + ": HTTP " + std::to_string(response.status) + " but " + what + ": " +
-              one_line(response.body, 200, api_key_);
-    return a;
-  };
-  const auto json = nlohmann::json::parse(response.body, nullptr, false);
-  if (json.is_discarded() || !json.is_object()) return fail("the body is not a JSON object");
+  const JsonExchange x =
+      post_for_json(url, headers, request_body(request), request.timeout_s, name(), api_key_);
+  if (!x.json) return x.attempt;
+  const auto fail = [&](const std::string& what) { return x.shape_error(name(), what, api_key_); };
+  const nlohmann::json& json = *x.json;
   if (!json.contains("candidates") || !json["candidates"].is_array() ||
       json["candidates"].empty()) {
     // A blocked prompt comes back as 200 with promptFeedback and no candidates.
@@ -96,13 +88,11 @@ VlmAttempt GeminiBackend::attempt(const VlmRequest& request) const {
     }
   }
   if (!any_text) return fail("candidates[0].content.parts hold no text");
-  if (json.contains("usageMetadata") && json["usageMetadata"].is_object()) {
-    const auto& usage = json["usageMetadata"];
-    if (usage.contains("promptTokenCount") && usage["promptTokenCount"].is_number_integer())
-      reply.tokens_in = usage["promptTokenCount"].get<int>();
-    if (usage.contains("candidatesTokenCount") && usage["candidatesTokenCount"].is_number_integer())
-      reply.tokens_out = usage["candidatesTokenCount"].get<int>();
+  if (json.contains("usageMetadata")) {
+    reply.tokens_in = int_member(json["usageMetadata"], "promptTokenCount");
+    reply.tokens_out = int_member(json["usageMetadata"], "candidatesTokenCount");
   }
+  VlmAttempt a = x.attempt;
   a.reply = std::move(reply);
   return a;
 }

@@ -186,4 +186,38 @@ VlmAttempt failed_attempt(const HttpResponse& response, const std::string& provi
   return a;
 }
 
+VlmAttempt JsonExchange::shape_error(const std::string& provider, const std::string& what,
+                                     const std::string& secret) const {
+  VlmAttempt a = attempt;
+  a.error = provider + ": HTTP " + std::to_string(a.http_status) + " but " + what + ": " +
+            one_line(body, 200, secret);
+  return a;
+}
+
+JsonExchange post_for_json(const std::string& url, const std::vector<std::string>& headers,
+                           const std::string& body, double timeout_s, const std::string& provider,
+                           const std::string& secret) {
+  HttpResponse response = post_json(url, headers, body, timeout_s);
+  JsonExchange x;
+  if (response.status < 200 || response.status > 299) {
+    x.attempt = failed_attempt(response, provider, secret);
+    return x;
+  }
+  x.attempt.http_status = response.status;
+  x.body = std::move(response.body);
+  auto json = nlohmann::json::parse(x.body, nullptr, false);
+  if (json.is_discarded() || !json.is_object()) {
+    x.attempt = x.shape_error(provider, "the body is not a JSON object", secret);
+    return x;
+  }
+  x.json = std::move(json);
+  return x;
+}
+
+int int_member(const nlohmann::json& object, const char* key) {
+  return object.is_object() && object.contains(key) && object[key].is_number_integer()
+             ? object[key].get<int>()
+             : 0;
+}
+
 }  // namespace ctxmap::reasoning

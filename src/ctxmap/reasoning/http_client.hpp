@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "ctxmap/reasoning/vlm_backend.hpp"
 
 namespace ctxmap::reasoning {
@@ -45,5 +47,22 @@ VlmAttempt failed_attempt(const HttpResponse& response, const std::string& provi
 // One line of at most `max_chars` characters (control characters become spaces), with `secret`
 // masked when non-empty.
 std::string one_line(const std::string& text, std::size_t max_chars, const std::string& secret);
+
+// The exchange every JSON backend makes: POST, then a 2xx body that is a JSON object. `json` is
+// set when it is; otherwise `attempt` is the failure to return as it is.
+struct JsonExchange {
+  VlmAttempt attempt;  // http_status set; on success the caller adds the reply
+  std::optional<nlohmann::json> json;
+  std::string body;
+  // For a 2xx reply of the wrong shape: "<provider>: HTTP <status> but <what>: <body, one line>".
+  VlmAttempt shape_error(const std::string& provider, const std::string& what,
+                         const std::string& secret) const;
+};
+JsonExchange post_for_json(const std::string& url, const std::vector<std::string>& headers,
+                           const std::string& body, double timeout_s, const std::string& provider,
+                           const std::string& secret);
+
+// An integer member of a JSON object, or 0 (token counts are optional in every provider's reply).
+int int_member(const nlohmann::json& object, const char* key);
 
 }  // namespace ctxmap::reasoning

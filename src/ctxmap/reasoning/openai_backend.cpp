@@ -50,20 +50,11 @@ std::string OpenAiBackend::request_body(const VlmRequest& request) const {
 VlmAttempt OpenAiBackend::attempt(const VlmRequest& request) const {
   std::vector<std::string> headers;
   if (!api_key_.empty()) headers.push_back("Authorization: Bearer " + api_key_);
-  const HttpResponse response = post_json(config_.base_url + "/chat/completions", headers,
-                                          request_body(request), request.timeout_s);
-  if (response.status < 200 || response.status > 299)
-    return failed_attempt(response, name(), api_key_);
-
-  VlmAttempt a;
-  a.http_status = response.status;
-  const auto fail = [&](const std::string& what) {
-    a.error = name() + ": HTTP " + std::to_string(response.status) + " but " + what + ": " +
-              one_line(response.body, 200, api_key_);
-    return a;
-  };
-  const auto json = nlohmann::json::parse(response.body, nullptr, false);
-  if (json.is_discarded() || !json.is_object()) return fail("the body is not a JSON object");
+  const JsonExchange x = post_for_json(config_.base_url + "/chat/completions", headers,
+                                       request_body(request), request.timeout_s, name(), api_key_);
+  if (!x.json) return x.attempt;
+  const auto fail = [&](const std::string& what) { return x.shape_error(name(), what, api_key_); };
+  const nlohmann::json& json = *x.json;
   if (!json.contains("choices") || !json["choices"].is_array() || json["choices"].empty())
     return fail("the body has no choices");
   const auto& choice = json["choices"][0];
@@ -78,13 +69,11 @@ VlmAttempt OpenAiBackend::attempt(const VlmRequest& request) const {
   }
   VlmReply reply;
   reply.text = message["content"].get<std::string>();
-  if (json.contains("usage") && json["usage"].is_object()) {
-    const auto& usage = json["usage"];
-    if (usage.contains("prompt_tokens") && usage["prompt_tokens"].is_number_integer())
-      reply.tokens_in = usage["prompt_tokens"].get<int>();
-    if (usage.contains("completion_tokens") && usage["completion_tokens"].is_number_integer())
-      reply.tokens_out = usage["completion_tokens"].get<int>();
+  if (json.contains("usage")) {
+    reply.tokens_in = int_member(json["usage"], "prompt_tokens");
+    reply.tokens_out = int_member(json["usage"], "completion_tokens");
   }
+  VlmAttempt a = x.attempt;
   a.reply = std::move(reply);
   return a;
 }
