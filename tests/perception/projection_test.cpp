@@ -214,6 +214,45 @@ TEST(Projection, SurfaceTestBridgesNarrowOpenings) {
   EXPECT_EQ(wide_kept, wide_total);
 }
 
+// Points that are not beams of this scan (laser < 0, the map points a keyframe borrows from the
+// SLAM map) are hidden by the scan's surfaces like beams are, name the surface that hides them,
+// and never form surfaces themselves.
+TEST(Projection, MapPointsAreTestedButBuildNoSurfaces) {
+  std::vector<LaserPoint> pts;
+  for (int i = -5; i <= 5; ++i) pts.push_back(at(3.0, 0.03 * i, 0.2, 0, 1));  // a pillar, scanned
+  pts = sweep(pts);
+  const std::size_t pillar = pts.size();
+  LaserPoint behind = at(6.0, -0.2, 0.2, 0, 0);  // a map point straight behind the pillar
+  behind.laser = -1;
+  pts.push_back(behind);
+  // A wall of map points at x = 4 beside the pillar, packed as tight as beams: were they joined
+  // into a surface it would hide the point behind it.
+  for (int i = 0; i < 10; ++i) {
+    LaserPoint w = at(4.0, 0.5 + 0.03 * i, 0.2, i, 0);
+    w.laser = -1;
+    pts.push_back(w);
+  }
+  LaserPoint beyond = at(7.0, 0.8, 0.2, 0, 0);
+  beyond.laser = -1;
+  pts.push_back(beyond);
+  const core::Calibration c = forward_camera(0.0, 0.3, 1.0);
+  ProjectionConfig surface_only;
+  surface_only.neighbourhood_px = 0.0;
+  const auto out = project_points(pts, c, surface_only);
+  ASSERT_EQ(out.size(), pts.size());
+  const ProjectedPoint& hidden = out[pillar];
+  EXPECT_FALSE(hidden.kept);
+  EXPECT_TRUE(hidden.behind_surface);
+  EXPECT_FALSE(hidden.behind_neighbour);
+  for (int e : hidden.occluder) {
+    ASSERT_GE(e, 0);
+    ASSERT_LT(e, static_cast<int>(pillar));
+    EXPECT_EQ(out[static_cast<std::size_t>(e)].point.gt_instance, 1);
+  }
+  EXPECT_TRUE(out.back().kept);  // nothing of the scan stands between the camera and it
+  EXPECT_FALSE(out.back().behind_surface);
+}
+
 TEST(Projection, FilterDisabledKeepsAll) {
   ProjectionConfig cfg;
   cfg.neighbourhood_px = 0.0;

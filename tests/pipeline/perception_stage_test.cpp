@@ -67,6 +67,39 @@ TEST(PerceptionStage, OracleMasksAndPosesGivePureClusters) {
   fs::remove_all(run);
 }
 
+// The SLAM map's points, projected into every keyframe, label what a keyframe's own scan missed
+// (sides and backs the laser saw while the camera looked elsewhere) without making the clusters
+// less pure.
+TEST(PerceptionStage, MapPointsAddObservationsKeepClustersPure) {
+  const io::Recording rec = io::Recording::open(ctxmap::testing::demo_recording());
+  core::Trajectory poses;
+  for (std::size_t i = 0; i < rec.frames().size(); ++i)
+    poses.push_back({rec.frames()[i].index, rec.frames()[i].stamp_ns, rec.ground_truth()->poses[i]});
+  std::random_device rd;
+  const fs::path run = fs::temp_directory_path() / ("ctxmap-mappoints-" + std::to_string(rd()));
+  SlamStageOptions so;
+  so.source = PoseSource::kOracle;
+  so.ground_truth = poses;
+  run_slam_stage(slam::frames_from_recording(rec), so, run);
+  auto points_and_metrics = [&](bool map_points) {
+    PerceptionConfig pc;
+    pc.segmentation.backend = "oracle";
+    pc.map_points = map_points;
+    run_segment_stage(rec, poses, pc, run);
+    std::size_t n = 0;
+    for (const auto& o : read_observations(run / "observations.json")) n += o.points.size();
+    return std::pair(n, *run_cluster_stage(AssociationConfig{}, run).metrics);
+  };
+  const auto [scan_only, scan_metrics] = points_and_metrics(false);
+  const auto [with_map, map_metrics] = points_and_metrics(true);
+  EXPECT_GT(with_map, scan_only + scan_only / 4);
+  EXPECT_GE(map_metrics.purity, 0.98);
+  // Measured 20 of 21 against 21: more points per mask let one small instance's observations join
+  // its neighbour's; more than one would be a regression.
+  EXPECT_GE(map_metrics.instances_recovered, scan_metrics.instances_recovered - 1);
+  fs::remove_all(run);
+}
+
 TEST(PerceptionStage, MalformedObservationsNameTheFile) {
   std::random_device rd;
   const fs::path run = fs::temp_directory_path() / ("ctxmap-obs-" + std::to_string(rd()));

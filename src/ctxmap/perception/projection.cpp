@@ -63,7 +63,7 @@ void overlap_filter(std::vector<ProjectedPoint>& pts, const core::CameraModel& c
     }
   }
   // Decided against the unfiltered set: a hidden point can still hide one further behind it.
-  for (std::size_t i = 0; i < n; ++i) pts[i].kept = !hidden[i];
+  for (std::size_t i = 0; i < n; ++i) pts[i].behind_neighbour = hidden[i];
 }
 
 // One vertical wall of the 2.5D scan model: the segment between two neighbouring beam endpoints in
@@ -71,6 +71,7 @@ void overlap_filter(std::vector<ProjectedPoint>& pts, const core::CameraModel& c
 struct Surface {
   core::Vec2 a, b;
   double top = 0.0;
+  std::uint32_t ia = 0, ib = 0;  // the endpoints' indices in the scan's point list
 };
 
 // Surfaces between neighbouring beams closer than `gap`, and bridges over openings up to `bridge`
@@ -80,8 +81,9 @@ struct Surface {
 std::vector<Surface> scan_surfaces(const std::vector<LaserPoint>& points,
                                    const std::vector<core::Vec2>& laser_origins, double height,
                                    double gap, double bridge, double margin) {
-  std::vector<std::uint32_t> order(points.size());
-  for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<std::uint32_t>(i);
+  std::vector<std::uint32_t> order;
+  for (std::size_t i = 0; i < points.size(); ++i)
+    if (points[i].laser >= 0) order.push_back(static_cast<std::uint32_t>(i));
   std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
     return std::pair(points[a].laser, points[a].beam) < std::pair(points[b].laser, points[b].beam);
   });
@@ -96,9 +98,11 @@ std::vector<Surface> scan_surfaces(const std::vector<LaserPoint>& points,
     range[k] = (p.p_base.head<2>() - origin(p)).norm();
   }
   std::vector<Surface> out;
-  auto add = [&](const LaserPoint& p, const LaserPoint& q) {
+  auto add = [&](std::size_t k, std::size_t m) {
+    const LaserPoint& p = points[order[k]];
+    const LaserPoint& q = points[order[m]];
     out.push_back({p.p_base.head<2>(), q.p_base.head<2>(),
-                   std::max({height, p.p_base.z(), q.p_base.z()})});
+                   std::max({height, p.p_base.z(), q.p_base.z()}), order[k], order[m]});
   };
   for (std::size_t k = 0; k + 1 < order.size(); ++k) {
     const LaserPoint& p = points[order[k]];
@@ -106,7 +110,7 @@ std::vector<Surface> scan_surfaces(const std::vector<LaserPoint>& points,
     if (next.laser != p.laser) continue;
     const core::Vec2 a = p.p_base.head<2>();
     if (next.beam == p.beam + 1 && (next.p_base.head<2>() - a).norm() <= gap) {
-      add(p, next);
+      add(k, k + 1);
       continue;
     }
     if (!(bridge > 0)) continue;
@@ -120,7 +124,7 @@ std::vector<Surface> scan_surfaces(const std::vector<LaserPoint>& points,
       const bool opening = m > k + 1 || q.beam > p.beam + 1;
       if (opening && (q.p_base.head<2>() - a).norm() <= bridge &&
           shallowest_inside > std::max(range[k], range[m]) + margin) {
-        add(p, q);
+        add(k, m);
         break;
       }
       shallowest_inside = std::min(shallowest_inside, range[m]);
@@ -164,7 +168,8 @@ class SurfaceIndex {
 // Marks points whose ray from the camera centre passes through a scan surface more than `margin`
 // before the point.
 void surface_filter(std::vector<ProjectedPoint>& pts, const std::vector<LaserPoint>& all,
-                    const core::Calibration& calibration, const ProjectionConfig& config) {
+                    const std::vector<int>& projected_index, const core::Calibration& calibration,
+                    const ProjectionConfig& config) {
   const double height = config.occluder_height, margin = config.depth_margin;
   if (!(height > 0) || pts.empty()) return;
   std::vector<core::Vec2> laser_origins;
@@ -193,7 +198,8 @@ void surface_filter(std::vector<ProjectedPoint>& pts, const std::vector<LaserPoi
       if (t <= 0 || t >= t_max || u < 0 || u > 1) continue;
       const double z = eye.z() + t * ray.z();
       if (z >= 0 && z <= w.top) {
-        p.kept = false;
+        p.behind_surface = true;
+        p.occluder = {projected_index[w.ia], projected_index[w.ib]};
         break;
       }
     }
@@ -209,14 +215,22 @@ std::vector<ProjectedPoint> project_points(const std::vector<LaserPoint>& points
   const core::CameraModel& camera = calibration.camera;
   std::vector<ProjectedPoint> out;
   out.reserve(points.size());
-  for (const LaserPoint& p : points) {
+  std::vector<int> projected_index(points.size(), -1);
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const LaserPoint& p = points[i];
     const core::Vec3 q = optical_from_base * p.p_base;
     const auto px = camera.project(q, config.min_depth);
     if (!px || !camera.contains(*px)) continue;
-    out.push_back({p, *px, q.z(), true});
+    projected_index[i] = static_cast<int>(out.size());
+    ProjectedPoint pp;
+    pp.point = p;
+    pp.pixel = *px;
+    pp.depth = q.z();
+    out.push_back(pp);
   }
   overlap_filter(out, camera, config.neighbourhood_px, config.depth_margin);
-  surface_filter(out, points, calibration, config);
+  surface_filter(out, points, projected_index, calibration, config);
+  for (ProjectedPoint& p : out) p.kept = !p.behind_neighbour && !p.behind_surface;
   return out;
 }
 

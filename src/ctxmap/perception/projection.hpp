@@ -2,6 +2,7 @@
 // Laser points onto the image: which pixel each point lands on, and whether the camera can actually
 // see it there.
 
+#include <array>
 #include <vector>
 
 #include "ctxmap/core/calibration.hpp"
@@ -64,10 +65,18 @@ struct ProjectedPoint {
   core::Vec2 pixel;    // (u, v), as CameraModel::project
   double depth = 0.0;  // z in the optical frame [m]
   bool kept = true;    // false: dropped by the overlap filter as hidden from the camera
+  bool behind_neighbour = false;  // the image-neighbourhood test dropped it
+  bool behind_surface = false;    // the surface test dropped it
+  // For behind_surface: the hiding surface's two scan endpoints, as indices into the returned
+  // vector (-1 where an endpoint is outside the image), so a caller that knows what the image
+  // shows there can tell a tall occluder from a low one the camera sees over.
+  std::array<int, 2> occluder{-1, -1};
 };
 
 // Points in front of the camera (z > min_depth) whose pixel lies in the image, in input order, with
-// the overlap filter applied (dropped points are returned with kept = false). Linear in the number
+// the overlap filter applied (dropped points are returned with kept = false). Points with
+// laser < 0 are not beams of this scan (map points, say): they are projected and tested like the
+// others but are not joined into surfaces. Linear in the number
 // of points for realistic scans: image buckets of neighbourhood size, each point compared with the
 // points of the 3x3 buckets around it.
 std::vector<ProjectedPoint> project_points(const std::vector<LaserPoint>& points,

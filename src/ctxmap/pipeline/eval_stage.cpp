@@ -45,6 +45,7 @@ EvalStageSummary run_eval_stage(const io::Recording& rec, const EvalStageConfig&
     truth_points[i].instance = truth[i].instance;
     truth_points[i].movability = truth[i].movability;
   }
+  fusion::write_semantic_csv(run / "semantic_map_gt.csv", truth_points);
   // Wrong objects: predicted instances whose class is not their points' majority true class.
   std::map<int, std::map<std::string, int>> classes_of;
   std::map<int, std::string> predicted_class;

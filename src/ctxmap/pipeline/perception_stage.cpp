@@ -10,8 +10,10 @@
 #include <map>
 
 #include "ctxmap/association/footprint.hpp"
+#include "ctxmap/association/stray_points.hpp"
 #include "ctxmap/core/error.hpp"
 #include "ctxmap/core/progress.hpp"
+#include "ctxmap/eval/gt_on_map.hpp"
 #include "ctxmap/io/atomic_write.hpp"
 #include "ctxmap/io/map_server.hpp"
 #include "ctxmap/io/poses_csv.hpp"
@@ -19,6 +21,8 @@
 #include "ctxmap/perception/laser_points.hpp"
 #include "ctxmap/perception/mask_io.hpp"
 #include "ctxmap/perception/mask_quality.hpp"
+#include "ctxmap/perception/see_over.hpp"
+#include "ctxmap/slam/map_export.hpp"
 
 namespace ctxmap::pipeline {
 
@@ -48,7 +52,56 @@ struct KeyframeResult {
   perception::CorrespondenceStats before, after;
 };
 
+// A point of the SLAM map, with its ground-truth instance when the recording has one (-1 if not).
+struct MapPoint {
+  core::Vec2 p;
+  int laser = 0;
+  int gt_instance = -1;
+};
+
+std::vector<MapPoint> labelled_map_points(const io::Recording& rec, const core::Trajectory& poses,
+                                          const fs::path& path) {
+  std::vector<MapPoint> out;
+  std::vector<core::Vec2> xy;
+  for (const auto& g : slam::read_gm_points(path)) {
+    out.push_back({g.p, g.laser, -1});
+    xy.push_back(g.p);
+  }
+  const auto& gt = rec.ground_truth();
+  if (gt && gt->poses.size() == poses.size() && !poses.empty()) {
+    const auto labels = eval::ground_truth_labels(xy, *gt, eval::map_from_world(poses, gt->poses));
+    for (std::size_t i = 0; i < out.size(); ++i) out[i].gt_instance = labels[i].void_point ? 0 : labels[i].instance;
+  }
+  return out;
+}
+
+// The map points within `range` of the camera, into base_link at their laser's height, as points
+// with laser = -1 and beam = their index in `map`.
+void append_map_points(const std::vector<MapPoint>& map, const core::Pose2& pose,
+                       const core::Calibration& calib, double range,
+                       std::vector<perception::LaserPoint>& points) {
+  const core::Pose2 base_from_map = pose.inverse();
+  const core::Vec2 eye(calib.base_to_camera.x, calib.base_to_camera.y);
+  for (std::size_t i = 0; i < map.size(); ++i) {
+    const core::Vec2 b = base_from_map.apply(map[i].p);
+    if ((b - eye).norm() > range) continue;
+    const auto laser = static_cast<std::size_t>(map[i].laser);
+    const double z = laser < calib.lasers.size() ? calib.lasers[laser].extrinsics.z : 0.0;
+    perception::LaserPoint lp;
+    lp.laser = -1;
+    lp.beam = static_cast<int>(i);
+    lp.p_base = core::Vec3(b.x(), b.y(), z);
+    lp.gt_instance = map[i].gt_instance;
+    points.push_back(lp);
+  }
+}
+
 }  // namespace
+
+bool sees_over_occluders(const PerceptionConfig& config) {
+  if (config.see_over_occluders == "auto") return config.segmentation.backend != "graph";
+  return config.see_over_occluders == "on";
+}
 
 void write_observations(const fs::path& path, const std::vector<association::Observation>& obs) {
   json list = json::array();
@@ -104,6 +157,9 @@ SegmentStageSummary run_segment_stage(const io::Recording& rec, const core::Traj
   const auto segmenter = perception::make_segmenter(config.segmentation);
   const bool has_gt_masks = rec.ground_truth() && rec.ground_truth()->has_masks;
   const core::Calibration& calib = rec.calibration();
+  std::vector<MapPoint> map_points;
+  if (config.map_points && fs::exists(run / "gm_points.csv"))
+    map_points = labelled_map_points(rec, poses, run / "gm_points.csv");
 
   std::vector<KeyframeResult> results(keyframes.size());
   core::Progress progress("segment", keyframes.size(), "keyframes");
@@ -125,19 +181,27 @@ SegmentStageSummary run_segment_stage(const io::Recording& rec, const core::Traj
     masks.masks = segmenter->segment(image, gt);
     if (!gt.empty()) r.quality = perception::evaluate_mask_quality(masks.masks, gt, config.segmentation.min_area);
 
-    const auto projected = perception::project_points(perception::laser_points(rec, f), calib, config.projection);
+    const core::Pose2& pose = poses[f].pose;
+    std::vector<perception::LaserPoint> points = perception::laser_points(rec, f);
+    if (config.map_points) append_map_points(map_points, pose, calib, config.map_points_range, points);
+    auto projected = perception::project_points(points, calib, config.projection);
+    if (sees_over_occluders(config)) perception::see_over_occluders(projected, masks.masks);
     if (!gt.empty()) {
-      r.before = perception::correspondence_accuracy(projected, gt, calib.camera, false);
-      r.after = perception::correspondence_accuracy(projected, gt, calib.camera, true);
+      // The correspondence figures are about the scan: map points carry no beam labels.
+      std::vector<perception::ProjectedPoint> scan;
+      for (const auto& p : projected)
+        if (p.point.laser >= 0) scan.push_back(p);
+      r.before = perception::correspondence_accuracy(scan, gt, calib.camera, false);
+      r.after = perception::correspondence_accuracy(scan, gt, calib.camera, true);
     }
     // Each kept point joins the masks holding its pixel; a mask's points, in the map frame through
     // the frame's pose, are its observation.
-    const core::Pose2& pose = poses[f].pose;
     const core::Vec2 viewpoint = pose.apply(core::Vec2(calib.base_to_camera.x, calib.base_to_camera.y));
     std::vector<association::Observation> obs(masks.masks.size());
     std::vector<std::map<int, int>> votes(obs.size());
     std::string csv = "laser,beam,u,v,depth,kept,mask\n";
     for (const auto& p : projected) {
+      if (p.point.laser < 0 && !p.kept) continue;  // a map point the camera does not see
       // The pixel holding (u, v) as CameraModel::contains rounds it (lround would take -0.5 to -1).
       const int u = static_cast<int>(std::floor(p.pixel.x() + 0.5)), v = static_cast<int>(std::floor(p.pixel.y() + 0.5));
       int first_mask = -1;
@@ -147,7 +211,8 @@ SegmentStageSummary run_segment_stage(const io::Recording& rec, const core::Traj
           if (bm.cols != image.cols || bm.rows != image.rows || bm.at<std::uint8_t>(v, u) == 0)
             continue;
           if (first_mask < 0) first_mask = static_cast<int>(m);
-          obs[m].points.push_back(pose.apply(core::Vec2(p.point.p_base.x(), p.point.p_base.y())));
+          obs[m].points.push_back(p.point.laser < 0 ? map_points[static_cast<std::size_t>(p.point.beam)].p
+                                                    : pose.apply(core::Vec2(p.point.p_base.x(), p.point.p_base.y())));
           if (p.point.gt_instance >= 0) ++votes[m][p.point.gt_instance];
         }
       }
@@ -267,11 +332,16 @@ ClusterStageSummary run_cluster_stage(const AssociationConfig& config, const fs:
   // The SLAM stage's occupancy grid, for free-space merging; without it that step is skipped.
   std::optional<association::FreeSpaceGrid> free_space;
   if (fs::exists(run / "map.yaml")) free_space = free_space_of(io::read_map_server(run / "map.yaml"));
-  // The oracle groups by ground truth but needs footprints like any other clustering.
+  // The oracle groups by ground truth but needs footprints like any other clustering, from points
+  // cleaned of strays the same way, so the row measures the grouping alone.
   if (config.backend == "oracle")
-    for (auto& o : observations)
+    for (auto& o : observations) {
+      o.points = association::drop_stray_points(o.points, config.clustering.stray_gap,
+                                                config.clustering.stray_keep,
+                                                config.clustering.max_object_length);
       o.footprint = association::make_footprint(o.points, config.clustering.resolution,
                                                 config.clustering.dilation_cells);
+    }
   std::vector<association::Cluster> clusters =
       config.backend == "oracle"
           ? association::oracle_clusters(observations, config.clustering.min_points)

@@ -4,7 +4,9 @@
 // Run-directory artifacts (format_version 1):
 //   keyframes.csv                  keyframes with their map poses (poses.csv columns)
 //   masks/NNNNNN.json              masks of keyframe NNNNNN (RLE, box, area, score)
-//   correspondences/NNNNNN.csv     laser,beam,u,v,depth,kept,mask (mask index or -1)
+//   correspondences/NNNNNN.csv     laser,beam,u,v,depth,kept,mask (mask index or -1); rows with
+//                                  laser -1 are map points the camera sees (beam = their row in
+//                                  gm_points.csv), hidden map points are left out
 //   observations.json              per mask: frame, mask, kept laser points in the map frame
 //   clusters.json                  clusters: members (frame, mask), footprint size, centroid
 //   perception_metrics.json        stage metrics against ground truth (when the recording has it)
@@ -29,6 +31,9 @@ struct PerceptionConfig {
   perception::KeyframeConfig keyframes;
   perception::ProjectionConfig projection;
   perception::SegmenterConfig segmentation;
+  bool map_points = true;
+  double map_points_range = 10.0;
+  std::string see_over_occluders = "auto";  // auto | on | off
 };
 
 template <class V>
@@ -36,7 +41,25 @@ void visit_fields(V& v, PerceptionConfig& c) {
   v.section("keyframes", c.keyframes, "frame selection by motion");
   v.section("projection", c.projection, "laser points into the image, overlap filter");
   v.section("segmentation", c.segmentation, "class-agnostic instance masks");
+  v.field("map_points", c.map_points,
+          "project the SLAM point map (the run's gm_points.csv, when it has one) into every "
+          "keyframe besides the keyframe's own scan: the laser sees an object's sides and back "
+          "while the forward camera looks elsewhere, and the map remembers them, so the image can "
+          "label what its own scan missed; map points go through the same overlap filter");
+  v.field("map_points_range", c.map_points_range,
+          "[m] map points farther than this from the camera are not projected (masks of far objects "
+          "are too coarse to label single points)");
+  v.choice("see_over_occluders", c.see_over_occluders, {"auto", "on", "off"},
+           "a point the surface test hides is kept when its pixel lies in a mask that neither end "
+           "of the hiding surface lies in: the image shows something other than the occluder there, "
+           "so the camera looks over a low object (a pallet on its jack, a box) at what is behind "
+           "it; this trusts each mask to be a whole object, so auto turns it on for every "
+           "segmenter but the built-in graph one, which often gives an occluder's upper part a "
+           "mask of its own (docs/perception.md has the figures)");
 }
+
+// Whether see_over_occluders applies with this configuration's segmenter.
+bool sees_over_occluders(const PerceptionConfig& config);
 
 struct AssociationConfig {
   std::string backend = "iou";  // iou | oracle

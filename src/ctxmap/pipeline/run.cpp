@@ -121,7 +121,7 @@ std::vector<StageReport> run_pipeline(const fs::path& recording_dir, const fs::p
                       return json{{"frames", s.frames}, {"integrated", s.integrated},
                                   {"gm_points", s.gm_points}, {"source", s.source}};
                     }});
-  stages.push_back({"segment", section_yaml(config.perception), with(rec_files, {"poses.csv"}), {},
+  stages.push_back({"segment", section_yaml(config.perception), with(rec_files, {"poses.csv", "gm_points.csv"}), {},
                     {"keyframes.csv", "observations.json"}, {"masks", "correspondences"},
                     [&] {
                       std::vector<slam::LaserFrame> frames(rec.frames().size());
@@ -183,7 +183,7 @@ std::vector<StageReport> run_pipeline(const fs::path& recording_dir, const fs::p
   if (has_gt)
     stages.push_back({"eval", section_yaml(config.eval),
                       with(rec_files, {"semantic_map.csv", "poses.csv", "map.yaml", "map.pgm"}), {},
-                      {"metrics.json", "metrics.md", "semantic_map_vs_gt.png", "movability_map_vs_gt.png"},
+                      {"metrics.json", "metrics.md", "semantic_map_gt.csv", "semantic_map_vs_gt.png", "movability_map_vs_gt.png"},
                       {},
                       [&] {
                         const json m = run_eval_stage(rec, config.eval, out).metrics;

@@ -1,0 +1,41 @@
+#include "ctxmap/perception/see_over.hpp"
+
+#include <cmath>
+#include <cstdint>
+
+namespace ctxmap::perception {
+namespace {
+
+bool in_mask(const Mask& mask, const core::Vec2& pixel) {
+  // The pixel holding (u, v) as CameraModel::contains rounds it.
+  const int u = static_cast<int>(std::floor(pixel.x() + 0.5));
+  const int v = static_cast<int>(std::floor(pixel.y() + 0.5));
+  const cv::Mat& bm = mask.bitmap;
+  return u >= 0 && v >= 0 && u < bm.cols && v < bm.rows && bm.at<std::uint8_t>(v, u) != 0;
+}
+
+}  // namespace
+
+int mask_at(const std::vector<Mask>& masks, const core::Vec2& pixel) {
+  for (std::size_t m = 0; m < masks.size(); ++m)
+    if (in_mask(masks[m], pixel)) return static_cast<int>(m);
+  return -1;
+}
+
+void see_over_occluders(std::vector<ProjectedPoint>& projected, const std::vector<Mask>& masks) {
+  for (ProjectedPoint& p : projected) {
+    if (!p.behind_surface || p.behind_neighbour || p.kept) continue;
+    const int a = p.occluder[0], b = p.occluder[1];
+    if (a < 0 || b < 0) continue;
+    const core::Vec2& pa = projected[static_cast<std::size_t>(a)].pixel;
+    const core::Vec2& pb = projected[static_cast<std::size_t>(b)].pixel;
+    if (mask_at(masks, pa) < 0 || mask_at(masks, pb) < 0) continue;
+    for (const Mask& m : masks)
+      if (in_mask(m, p.pixel) && !in_mask(m, pa) && !in_mask(m, pb)) {
+        p.kept = true;
+        break;
+      }
+  }
+}
+
+}  // namespace ctxmap::perception
