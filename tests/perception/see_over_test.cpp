@@ -22,36 +22,43 @@ ProjectedPoint at(double u, double v) {
   return p;
 }
 
-ProjectedPoint hidden_behind(double u, double v, int a, int b) {
+ProjectedPoint seen(double u, double v, double depth) {
   ProjectedPoint p = at(u, v);
-  p.kept = false;
-  p.behind_surface = true;
-  p.occluder = {a, b};
+  p.depth = depth;
   return p;
 }
 
-// A low pallet (mask 0, its two scan ends at v = 300) and a jack's handle rising behind it (mask
-// 1, above the pallet in the image).
-TEST(SeeOver, KeepsOnlyWhatAnotherMaskShowsBehindAMaskedOccluder) {
-  const std::vector<Mask> masks = {rect_mask(90, 280, 60, 40), rect_mask(100, 200, 30, 40)};
-  std::vector<ProjectedPoint> pts = {at(100, 300), at(140, 300)};  // the occluder's ends
-  pts.push_back(hidden_behind(110, 220, 0, 1));  // on the handle's mask: seen over the pallet
-  pts.push_back(hidden_behind(120, 290, 0, 1));  // on the pallet's own mask: hidden by it
-  pts.push_back(hidden_behind(400, 100, 0, 1));  // on no mask: nothing says what is there
-  ProjectedPoint both = hidden_behind(110, 225, 0, 1);
-  both.behind_neighbour = true;  // the image test dropped it too
-  pts.push_back(both);
-  pts.push_back(at(500, 400));                    // an unmasked occluder end
-  pts.push_back(hidden_behind(115, 215, 0, 6));   // on the handle, but its occluder is unmasked
-  pts.push_back(hidden_behind(115, 230, -1, 1));  // an occluder end outside the image
-  see_over_occluders(pts, masks);
-  EXPECT_TRUE(pts[2].kept);
-  EXPECT_FALSE(pts[3].kept);
-  EXPECT_FALSE(pts[4].kept);
-  EXPECT_FALSE(pts[5].kept);
-  EXPECT_FALSE(pts[7].kept);
-  EXPECT_FALSE(pts[8].kept);
-  EXPECT_TRUE(pts[0].kept && pts[1].kept && pts[6].kept);  // visible points stay as they were
+// A low pallet (mask 0, its two scan ends at v = 300, 2 m away) and a jack's handle rising behind
+// it (mask 1, above the pallet in the image), of which the camera sees one point directly at 3 m.
+TEST(SeeOver, KeepsOnlyWhatAnotherMaskShowsAtItsDepthBehindAMaskedOccluder) {
+  const std::vector<Mask> masks = {rect_mask(90, 280, 60, 40), rect_mask(100, 200, 30, 40),
+                                   rect_mask(300, 100, 40, 40)};
+  std::vector<ProjectedPoint> pts = {seen(100, 300, 2.0), seen(140, 300, 2.0),
+                                     seen(125, 235, 3.0)};  // the ends; the handle, seen directly
+  auto hidden_behind = [&](double u, double v, double depth, int a, int b) {
+    ProjectedPoint p = seen(u, v, depth);
+    p.kept = false;
+    p.behind_surface = true;
+    p.occluder = {a, b};
+    pts.push_back(p);
+    return pts.size() - 1;
+  };
+  const std::size_t over = hidden_behind(110, 220, 3.2, 0, 1);  // the handle, over the pallet
+  const std::size_t own = hidden_behind(120, 290, 3.2, 0, 1);   // on the pallet's own mask
+  const std::size_t none = hidden_behind(400, 100, 3.2, 0, 1);  // on no mask
+  const std::size_t far = hidden_behind(112, 222, 5.0, 0, 1);   // the handle's mask, 2 m deeper
+  const std::size_t near = hidden_behind(114, 224, 2.5, 0, 1);  // nearer than the handle
+  const std::size_t both = hidden_behind(110, 225, 3.1, 0, 1);
+  pts[both].behind_neighbour = true;                            // the image test dropped it too
+  const std::size_t bare = hidden_behind(310, 110, 3.0, 0, 1);  // a mask that sees nothing
+  pts.push_back(seen(500, 400, 2.0));                           // an unmasked occluder end
+  const std::size_t unmasked = hidden_behind(115, 215, 3.1, 0, static_cast<int>(pts.size()) - 1);
+  const std::size_t outside = hidden_behind(115, 230, 3.1, -1, 1);  // an end outside the image
+  see_over_occluders(pts, masks, 0.25);
+  EXPECT_TRUE(pts[over].kept);
+  for (std::size_t i : {own, none, far, near, both, bare, unmasked, outside})
+    EXPECT_FALSE(pts[i].kept) << i;
+  EXPECT_TRUE(pts[0].kept && pts[1].kept && pts[2].kept);  // visible points stay as they were
 }
 
 TEST(SeeOver, MaskAtRoundsToThePixelAndTakesTheFirstMask) {

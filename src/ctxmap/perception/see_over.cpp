@@ -1,7 +1,9 @@
 #include "ctxmap/perception/see_over.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 
 namespace ctxmap::perception {
 namespace {
@@ -22,20 +24,38 @@ int mask_at(const std::vector<Mask>& masks, const core::Vec2& pixel) {
   return -1;
 }
 
-void see_over_occluders(std::vector<ProjectedPoint>& projected, const std::vector<Mask>& masks) {
-  for (ProjectedPoint& p : projected) {
+void see_over_occluders(std::vector<ProjectedPoint>& projected, const std::vector<Mask>& masks,
+                        double depth_margin) {
+  // Each mask's depth range over the points the camera sees directly: a point seen over an
+  // occluder must lie within it, or the mask's object is elsewhere along the ray (the rack behind
+  // a pallet jack, the wall behind a forklift's roof).
+  std::vector<double> nearest(masks.size(), std::numeric_limits<double>::infinity());
+  std::vector<double> farthest(masks.size(), -std::numeric_limits<double>::infinity());
+  for (const ProjectedPoint& p : projected) {
+    if (!p.kept) continue;
+    for (std::size_t m = 0; m < masks.size(); ++m)
+      if (in_mask(masks[m], p.pixel)) {
+        nearest[m] = std::min(nearest[m], p.depth);
+        farthest[m] = std::max(farthest[m], p.depth);
+      }
+  }
+  std::vector<std::size_t> reprieved;
+  for (std::size_t i = 0; i < projected.size(); ++i) {
+    const ProjectedPoint& p = projected[i];
     if (!p.behind_surface || p.behind_neighbour || p.kept) continue;
     const int a = p.occluder[0], b = p.occluder[1];
     if (a < 0 || b < 0) continue;
     const core::Vec2& pa = projected[static_cast<std::size_t>(a)].pixel;
     const core::Vec2& pb = projected[static_cast<std::size_t>(b)].pixel;
     if (mask_at(masks, pa) < 0 || mask_at(masks, pb) < 0) continue;
-    for (const Mask& m : masks)
-      if (in_mask(m, p.pixel) && !in_mask(m, pa) && !in_mask(m, pb)) {
-        p.kept = true;
+    for (std::size_t m = 0; m < masks.size(); ++m)
+      if (in_mask(masks[m], p.pixel) && !in_mask(masks[m], pa) && !in_mask(masks[m], pb) &&
+          p.depth >= nearest[m] - depth_margin && p.depth <= farthest[m] + depth_margin) {
+        reprieved.push_back(i);
         break;
       }
   }
+  for (std::size_t i : reprieved) projected[i].kept = true;
 }
 
 }  // namespace ctxmap::perception

@@ -98,11 +98,6 @@ void append_map_points(const std::vector<MapPoint>& map, const core::Pose2& pose
 
 }  // namespace
 
-bool sees_over_occluders(const PerceptionConfig& config) {
-  if (config.see_over_occluders == "auto") return config.segmentation.backend != "graph";
-  return config.see_over_occluders == "on";
-}
-
 void write_observations(const fs::path& path, const std::vector<association::Observation>& obs) {
   json list = json::array();
   for (const auto& o : obs) {
@@ -185,7 +180,7 @@ SegmentStageSummary run_segment_stage(const io::Recording& rec, const core::Traj
     std::vector<perception::LaserPoint> points = perception::laser_points(rec, f);
     if (config.map_points) append_map_points(map_points, pose, calib, config.map_points_range, points);
     auto projected = perception::project_points(points, calib, config.projection);
-    if (sees_over_occluders(config)) perception::see_over_occluders(projected, masks.masks);
+    if (config.see_over_occluders) perception::see_over_occluders(projected, masks.masks, config.projection.depth_margin);
     if (!gt.empty()) {
       // The correspondence figures are about the scan: map points carry no beam labels.
       std::vector<perception::ProjectedPoint> scan;

@@ -33,7 +33,7 @@ struct PerceptionConfig {
   perception::SegmenterConfig segmentation;
   bool map_points = true;
   double map_points_range = 10.0;
-  std::string see_over_occluders = "auto";  // auto | on | off
+  bool see_over_occluders = true;
 };
 
 template <class V>
@@ -49,17 +49,12 @@ void visit_fields(V& v, PerceptionConfig& c) {
   v.field("map_points_range", c.map_points_range,
           "[m] map points farther than this from the camera are not projected (masks of far objects "
           "are too coarse to label single points)");
-  v.choice("see_over_occluders", c.see_over_occluders, {"auto", "on", "off"},
-           "a point the surface test hides is kept when its pixel lies in a mask that neither end "
-           "of the hiding surface lies in: the image shows something other than the occluder there, "
-           "so the camera looks over a low object (a pallet on its jack, a box) at what is behind "
-           "it; this trusts each mask to be a whole object, so auto turns it on for every "
-           "segmenter but the built-in graph one, which often gives an occluder's upper part a "
-           "mask of its own (docs/perception.md has the figures)");
+  v.field("see_over_occluders", c.see_over_occluders,
+          "a point the surface test hides is kept when its pixel lies in a mask that neither end "
+          "of the hiding surface lies in and its depth lies within depth_margin of what that mask "
+          "sees directly: the image shows another object than the occluder there, at the point's "
+          "depth, so the camera looks over a low object (a box, a pallet) at it");
 }
-
-// Whether see_over_occluders applies with this configuration's segmenter.
-bool sees_over_occluders(const PerceptionConfig& config);
 
 struct AssociationConfig {
   std::string backend = "iou";  // iou | oracle
