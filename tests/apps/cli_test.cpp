@@ -1,13 +1,23 @@
 // The CLI as a user meets it: help, one-line errors naming file, line and field, non-zero exits, and
-// no output left behind when a command fails.
+// no output left behind when a command fails, and `ctxmap run` resuming after a SIGKILL.
 #include <gtest/gtest.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <random>
 #include <string>
+#include <thread>
+#include <vector>
+
+#include "demo_recording.hpp"
 
 namespace {
 
@@ -175,6 +185,46 @@ TEST(Cli, SlamInputErrorsAreOneLine) {
   EXPECT_FALSE(fs::exists(tmp.path / "o"));
   r = run("slam --carmen " + bad.string() + " --oracle --out " + (tmp.path / "o").string());
   EXPECT_NE(r.code, 0);
+}
+
+}  // namespace
+
+namespace {
+
+// `ctxmap run` killed with SIGKILL while its second stage runs, then run again: the completed
+// stage is not redone, the interrupted one is, and the run finishes with every artifact.
+TEST(Cli, RunKilledMidwayResumesWithoutRedoingCompletedStages) {
+  TempDir dir;
+  const std::string rec = ctxmap::testing::demo_recording().string();
+  const std::string out = (dir.path / "run").string();
+  const std::string binary = CTXMAP_BINARY;
+  std::vector<std::string> args = {binary, "run", "--recording", rec, "--out", out};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
+  pid_t pid = 0;
+  ASSERT_EQ(posix_spawn(&pid, binary.c_str(), &actions, nullptr, argv.data(), environ), 0);
+  posix_spawn_file_actions_destroy(&actions);
+  // The slam stage's manifest is written when it completes; segment takes seconds after it.
+  const fs::path slam_done = fs::path(out) / "stages" / "slam.json";
+  for (int i = 0; i < 60000 && !fs::exists(slam_done); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  ASSERT_TRUE(fs::exists(slam_done)) << "slam never completed";
+  kill(pid, SIGKILL);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "ctxmap run finished before it could be killed";
+  EXPECT_FALSE(fs::exists(fs::path(out) / "stages" / "segment.json"));
+
+  const Result again = run("run --recording " + rec + " --out " + out);
+  ASSERT_EQ(again.code, 0) << again.out;
+  EXPECT_NE(again.out.find("slam     unchanged, skipped"), std::string::npos) << again.out;
+  EXPECT_EQ(again.out.find("segment  unchanged, skipped"), std::string::npos) << again.out;
+  for (const char* f : {"semantic_map.ply", "objects.json", "metrics.json", "run_summary.json"})
+    EXPECT_TRUE(fs::exists(fs::path(out) / f)) << f;
 }
 
 }  // namespace

@@ -38,7 +38,7 @@ TEST(RunPipeline, AllStagesThenResumeRules) {
                         "semantic_map_vs_gt.png"})
     EXPECT_TRUE(fs::exists(out / f)) << f;
   const auto& eval = first.back().summary;
-  // Measured 81.4 / 93.7 / 69.1 (docs/results.md); the bars here only catch a broken chain.
+  // Measured 84.2 / 95.7 / 74.9 (docs/results.md); the bars here only catch a broken chain.
   EXPECT_GT(eval.at("miou").get<double>(), 0.7);
   EXPECT_GT(eval.at("macc").get<double>(), 0.8);
   EXPECT_GT(eval.at("pq").get<double>(), 0.5);
