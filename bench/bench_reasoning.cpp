@@ -29,7 +29,8 @@ int main(int argc, char** argv) {
   const io::Recording rec = io::Recording::open(recording);
   core::Trajectory poses;
   for (std::size_t i = 0; i < rec.frames().size(); ++i)
-    poses.push_back({rec.frames()[i].index, rec.frames()[i].stamp_ns, rec.ground_truth()->poses[i]});
+    poses.push_back(
+        {rec.frames()[i].index, rec.frames()[i].stamp_ns, rec.ground_truth()->poses[i]});
   const fs::path run = tmp / "run";
   pipeline::PerceptionConfig pc;
   pc.segmentation.backend = "oracle";

@@ -1,5 +1,5 @@
-// Simulator hot paths on the demo hall: one camera frame (ray casting + shading) and one laser scan.
-// Run: build/bench/bench_sim  (docs/performance.md records the figures)
+// Simulator hot paths on the demo hall: one camera frame (ray casting + shading) and one laser
+// scan. Run: build/bench/bench_sim  (docs/performance.md records the figures)
 #include <benchmark/benchmark.h>
 
 #include "ctxmap/sim/camera_renderer.hpp"
@@ -21,7 +21,8 @@ void BM_RenderFrame(benchmark::State& state) {
   const auto calib = sim::simulated_calibration(demo_scene().robot);
   const sim::CameraRenderer renderer(world, calib.camera);
   const sim::Route route(demo_scene().route);
-  const core::Iso3 base_from_optical = demo_scene().robot.camera.pose.to_iso3() * core::body_from_optical();
+  const core::Iso3 base_from_optical =
+      demo_scene().robot.camera.pose.to_iso3() * core::body_from_optical();
   double t = 0;
   for (auto _ : state) {
     auto view = renderer.render(route.pose_at(t).to_iso3() * base_from_optical);

@@ -16,13 +16,14 @@ void register_check(CLI::App& app) {
     const auto& frames = rec.frames();
     int images = 0;
     for (const auto& f : frames) images += !f.image.empty();
-    const double span = frames.empty() ? 0.0 : (frames.back().stamp_ns - frames.front().stamp_ns) * 1e-9;
+    const double span =
+        frames.empty() ? 0.0 : (frames.back().stamp_ns - frames.front().stamp_ns) * 1e-9;
     std::cout << fmt::format("{}: recording '{}' (format {}), {} frames over {:.1f} s, {} images\n",
                              *dir, rec.info().name, rec.info().format_version, frames.size(), span,
                              images);
     const auto& cam = rec.calibration().camera;
-    std::cout << fmt::format("  camera {}: {}x{}, fx {:.1f} fy {:.1f}\n", rec.calibration().camera_name,
-                             cam.width, cam.height, cam.fx, cam.fy);
+    std::cout << fmt::format("  camera {}: {}x{}, fx {:.1f} fy {:.1f}\n",
+                             rec.calibration().camera_name, cam.width, cam.height, cam.fx, cam.fy);
     for (const auto& l : rec.calibration().lasers)
       std::cout << fmt::format("  laser {}: {} beams, {:.1f}..{:.1f} deg, range {:.2f}..{:.1f} m\n",
                                l.name, l.beam_count(), l.angle_min * 57.29577951308232,

@@ -16,7 +16,8 @@ void register_config(CLI::App& app) {
         std::cout << "# ctxmap scene file (docs/scenes.md): every field with its default.\n"
                   << core::describe_defaults(sim::Scene{});
       });
-  auto* check = config->add_subcommand("check", "Validate a configuration file (unknown keys fail)");
+  auto* check =
+      config->add_subcommand("check", "Validate a configuration file (unknown keys fail)");
   auto file = std::make_shared<std::string>();
   check->add_option("file", *file, "YAML configuration")->required();
   check->callback([file] {

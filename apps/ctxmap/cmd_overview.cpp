@@ -1,6 +1,5 @@
-#include <opencv2/imgcodecs.hpp>
-
 #include <iostream>
+#include <opencv2/imgcodecs.hpp>
 
 #include "commands.hpp"
 #include "ctxmap/core/error.hpp"

@@ -3,7 +3,6 @@
 #include <chrono>
 #include <cstdlib>
 #include <iostream>
-
 #include <opencv2/imgproc.hpp>
 
 #include "commands.hpp"
@@ -49,15 +48,19 @@ void register_reason(CLI::App& app) {
   };
   auto args = std::make_shared<Args>();
   auto* cmd = app.add_subcommand(
-      "reason", "Ask a VLM for each object's class and movability (one multi-view query per cluster)");
+      "reason",
+      "Ask a VLM for each object's class and movability (one multi-view query per cluster)");
   cmd->add_option("--recording", args->recording, "recording directory (images, ground truth)")
       ->required();
-  cmd->add_option("--run", args->run, "run directory (reads clusters.json, observations.json, masks/)")
+  cmd->add_option("--run", args->run,
+                  "run directory (reads clusters.json, observations.json, masks/)")
       ->required();
   cmd->add_option("--config", args->config, "pipeline configuration (section reasoning)");
   add_backend_flags(cmd, args->backend);
-  cmd->add_option("--prompt", args->prompt, "direct | cot")->check(CLI::IsMember({"direct", "cot"}));
-  cmd->add_option("--views", args->views, "multi | single")->check(CLI::IsMember({"multi", "single"}));
+  cmd->add_option("--prompt", args->prompt, "direct | cot")
+      ->check(CLI::IsMember({"direct", "cot"}));
+  cmd->add_option("--views", args->views, "multi | single")
+      ->check(CLI::IsMember({"multi", "single"}));
   cmd->callback([args] {
     pipeline::PipelineConfig config =
         args->config.empty() ? pipeline::PipelineConfig{} : pipeline::load_config(args->config);
@@ -108,8 +111,8 @@ void register_reason(CLI::App& app) {
                                     rc.backend.model, q.error));
     const auto answer = reasoning::parse_answer(q.reply->text, ontology);
     std::cout << fmt::format("vlm-check: {} {} answered in {:.1f} s ({} tokens in, {} out)\n",
-                             rc.backend.backend, rc.backend.model, q.latency_s,
-                             q.reply->tokens_in, q.reply->tokens_out);
+                             rc.backend.backend, rc.backend.model, q.latency_s, q.reply->tokens_in,
+                             q.reply->tokens_out);
     std::cout << "  raw: " << q.reply->text << "\n";
     std::cout << fmt::format("  parsed: class '{}', movability {}, status {}{}\n",
                              answer.object_class, core::to_string(answer.movability),

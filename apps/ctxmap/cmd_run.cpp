@@ -21,8 +21,9 @@ void register_run(CLI::App& app) {
   };
   auto args = std::make_shared<Args>();
   auto* run = app.add_subcommand(
-      "run", "All stages in order (slam, segment, cluster, reason, fuse, eval); unchanged stages are "
-             "skipped, so an interrupted run resumes");
+      "run",
+      "All stages in order (slam, segment, cluster, reason, fuse, eval); unchanged stages are "
+      "skipped, so an interrupted run resumes");
   run->add_option("--recording", args->recording, "recording directory")->required();
   run->add_option("--out", args->out, "run directory")->required();
   run->add_option("--config", args->config, "pipeline configuration (ctxmap config defaults)");
@@ -45,7 +46,8 @@ void register_run(CLI::App& app) {
   });
 
   auto eargs = std::make_shared<Args>();
-  auto* eval = app.add_subcommand("eval", "Evaluate a run's semantic map against a recording's ground truth");
+  auto* eval = app.add_subcommand(
+      "eval", "Evaluate a run's semantic map against a recording's ground truth");
   eval->add_option("--run", eargs->out, "run directory (semantic_map.csv, poses.csv)")->required();
   eval->add_option("--gt", eargs->gt, "recording with ground truth")->required();
   eval->add_option("--config", eargs->config, "pipeline configuration (section eval)");
@@ -59,7 +61,8 @@ void register_run(CLI::App& app) {
 
   auto sargs = std::make_shared<Args>();
   auto* study = app.add_subcommand(
-      "study", "The paper's component analysis (Table II) and VLM study (Table I) on one recording");
+      "study",
+      "The paper's component analysis (Table II) and VLM study (Table I) on one recording");
   study->add_option("--recording", sargs->recording, "recording with ground truth")->required();
   study->add_option("--config", sargs->config, "pipeline configuration of the full pipeline row");
   study->add_option("--out", sargs->out, "study directory (one run directory per row)")
@@ -70,7 +73,8 @@ void register_run(CLI::App& app) {
     const pipeline::PipelineConfig config =
         sargs->config.empty() ? pipeline::PipelineConfig{} : pipeline::load_config(sargs->config);
     const auto result = pipeline::run_study(sargs->recording, sargs->out, config, sargs->backends);
-    std::cout << result.markdown << fmt::format("\nstudy: wrote {0}/study.md, {0}/table2.csv\n", sargs->out);
+    std::cout << result.markdown
+              << fmt::format("\nstudy: wrote {0}/study.md, {0}/table2.csv\n", sargs->out);
   });
 }
 

@@ -20,7 +20,8 @@ void register_simulate(CLI::App& app) {
   };
   auto args = std::make_shared<Args>();
   auto* cmd = app.add_subcommand(
-      "simulate", "Record a scene with the built-in simulator (images, two lasers, odometry, ground truth)");
+      "simulate",
+      "Record a scene with the built-in simulator (images, two lasers, odometry, ground truth)");
   cmd->add_option("--scene", args->scene, "scene file (YAML, docs/scenes.md)")->required();
   cmd->add_option("--out", args->out, "recording directory to create")->required();
   auto* seed = cmd->add_option("--seed", args->seed, "noise seed (default: the scene's)");

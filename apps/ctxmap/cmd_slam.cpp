@@ -24,15 +24,16 @@ void register_slam(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "slam", "Geometric mapping: poses (particle-filter SLAM), point map GM, occupancy grid");
   auto* rec = cmd->add_option("--recording", args->recording, "ctxmap recording directory");
-  auto* log = cmd->add_option("--carmen", args->carmen, "CARMEN log (FLASER / ROBOTLASER1 records)");
+  auto* log =
+      cmd->add_option("--carmen", args->carmen, "CARMEN log (FLASER / ROBOTLASER1 records)");
   rec->excludes(log);
   cmd->add_option("--out", args->out, "run directory to write")->required();
   cmd->add_option("--config", args->config, "pipeline configuration (sections slam and map)");
   cmd->add_option("--particles", args->particles, "override slam.particles");
-  auto* poses = cmd->add_option("--poses", args->poses,
-                                "skip SLAM: take poses from this file (poses.csv or 't x y theta')");
-  auto* oracle = cmd->add_flag("--oracle", args->oracle,
-                               "skip SLAM: take the recording's ground-truth poses");
+  auto* poses = cmd->add_option(
+      "--poses", args->poses, "skip SLAM: take poses from this file (poses.csv or 't x y theta')");
+  auto* oracle =
+      cmd->add_flag("--oracle", args->oracle, "skip SLAM: take the recording's ground-truth poses");
   poses->excludes(oracle);
   cmd->callback([args] {
     if (args->recording.empty() == args->carmen.empty())
@@ -60,12 +61,14 @@ void register_slam(CLI::App& app) {
       if (rec.ground_truth() && !rec.ground_truth()->poses.empty()) {
         core::Trajectory gt;
         for (std::size_t i = 0; i < rec.frames().size(); ++i)
-          gt.push_back({rec.frames()[i].index, rec.frames()[i].stamp_ns, rec.ground_truth()->poses[i]});
+          gt.push_back(
+              {rec.frames()[i].index, rec.frames()[i].stamp_ns, rec.ground_truth()->poses[i]});
         options.ground_truth = gt;
       }
     }
     if (args->oracle) {
-      if (!options.ground_truth) throw core::Error("--oracle needs a recording with ground-truth poses");
+      if (!options.ground_truth)
+        throw core::Error("--oracle needs a recording with ground-truth poses");
       options.source = pipeline::PoseSource::kOracle;
     } else if (!args->poses.empty()) {
       options.source = pipeline::PoseSource::kFile;
@@ -73,12 +76,15 @@ void register_slam(CLI::App& app) {
     }
     const pipeline::SlamStageSummary s = pipeline::run_slam_stage(frames, options, args->out);
     if (options.source == pipeline::PoseSource::kSlam)
-      std::cout << fmt::format("slam: {} scans, {} integrated, {} resamplings, {} rejected matches, {:.2f} s\n",
-                               s.frames, s.integrated, s.resamplings, s.rejected_matches, s.slam_wall_s);
+      std::cout << fmt::format(
+          "slam: {} scans, {} integrated, {} resamplings, {} rejected matches, {:.2f} s\n",
+          s.frames, s.integrated, s.resamplings, s.rejected_matches, s.slam_wall_s);
     else
       std::cout << fmt::format("slam: poses from {} for {} scans\n", s.source, s.frames);
-    std::cout << fmt::format("map: {} GM points, {:.2f} s; wrote {}/{{poses.csv, gm_points.csv, map.yaml, map.pgm, map.png, slam_summary.json}}\n",
-                             s.gm_points, s.map_wall_s, args->out);
+    std::cout << fmt::format(
+        "map: {} GM points, {:.2f} s; wrote {}/{{poses.csv, gm_points.csv, map.yaml, map.pgm, "
+        "map.png, slam_summary.json}}\n",
+        s.gm_points, s.map_wall_s, args->out);
   });
 }
 

@@ -1,7 +1,7 @@
-// The CLI as a user meets it: help, one-line errors naming file, line and field, non-zero exits, and
-// no output left behind when a command fails, and `ctxmap run` resuming after a SIGKILL.
-#include <gtest/gtest.h>
+// The CLI as a user meets it: help, one-line errors naming file, line and field, non-zero exits,
+// and no output left behind when a command fails, and `ctxmap run` resuming after a SIGKILL.
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -43,7 +43,8 @@ Result run(const std::string& args) {
 struct TempDir {
   TempDir() {
     std::random_device rd;
-    path = fs::temp_directory_path() / ("ctxmap-cli-" + std::to_string(rd()) + std::to_string(rd()));
+    path =
+        fs::temp_directory_path() / ("ctxmap-cli-" + std::to_string(rd()) + std::to_string(rd()));
     fs::create_directories(path);
   }
   ~TempDir() {
@@ -80,8 +81,10 @@ TEST(Cli, MalformedSceneFailsWithFileLineFieldAndLeavesNoOutput) {
 TEST(Cli, UnknownSceneKeyIsAnError) {
   TempDir tmp;
   const fs::path scene = tmp.path / "typo.yaml";
-  std::ofstream(scene) << "name: t\nroute:\n  sped: 0.4\n  waypoints: [{x: 1, y: 1}, {x: 2, y: 1}]\n";
-  const Result r = run("simulate --scene " + scene.string() + " --out " + (tmp.path / "o").string());
+  std::ofstream(scene)
+      << "name: t\nroute:\n  sped: 0.4\n  waypoints: [{x: 1, y: 1}, {x: 2, y: 1}]\n";
+  const Result r =
+      run("simulate --scene " + scene.string() + " --out " + (tmp.path / "o").string());
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.out.find("typo.yaml:3: route.sped: unknown key"), std::string::npos) << r.out;
 }
@@ -102,7 +105,8 @@ route: {waypoints: [{x: 1, y: 2.5}, {x: 2, y: 2.5}]}
   EXPECT_NE(r.out.find("frames"), std::string::npos);
   // A second run refuses to overwrite without --force.
   EXPECT_EQ(run("simulate --scene " + scene.string() + " --out " + rec.string()).code, 1);
-  EXPECT_EQ(run("simulate --scene " + scene.string() + " --out " + rec.string() + " --force").code, 0);
+  EXPECT_EQ(run("simulate --scene " + scene.string() + " --out " + rec.string() + " --force").code,
+            0);
   r = run("check --recording " + rec.string());
   EXPECT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("ground truth: "), std::string::npos);
@@ -110,7 +114,8 @@ route: {waypoints: [{x: 1, y: 2.5}, {x: 2, y: 2.5}]}
   EXPECT_EQ(run("overview --recording " + rec.string() + " --out " + png.string()).code, 0);
   EXPECT_GT(fs::file_size(png), 1000u);
   const fs::path frame = tmp.path / "frame.png";
-  EXPECT_EQ(run("overview --recording " + rec.string() + " --frame 0 --out " + frame.string()).code, 0);
+  EXPECT_EQ(run("overview --recording " + rec.string() + " --frame 0 --out " + frame.string()).code,
+            0);
   EXPECT_TRUE(fs::exists(frame));
   r = run("overview --recording " + rec.string() + " --frame 99999 --out " + frame.string());
   EXPECT_EQ(r.code, 1);
@@ -148,7 +153,8 @@ TEST(Cli, ConfigRangeErrorsNameTheLine) {
   std::ofstream(cfg) << "simulate:\n  jpeg_quality: 0\n";
   const Result r = run("config check " + cfg.string());
   EXPECT_EQ(r.code, 1);
-  EXPECT_NE(r.out.find("c.yaml:2: simulate.jpeg_quality: must be in 1..100"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("c.yaml:2: simulate.jpeg_quality: must be in 1..100"), std::string::npos)
+      << r.out;
 }
 
 }  // namespace
@@ -159,14 +165,16 @@ TEST(Cli, SlamOnACarmenLogWritesTheMapAndEvaluates) {
   const fs::path log = fs::path(CTXMAP_SHARED_DATA_DIR) / "slam" / "csail" / "csail-noisy-odom.log";
   if (!fs::exists(log)) GTEST_SKIP() << "no shared data at " << log;
   TempDir tmp;
-  Result r = run("slam --carmen " + log.string() + " --out " + (tmp.path / "run").string() + " --particles 10");
+  Result r = run("slam --carmen " + log.string() + " --out " + (tmp.path / "run").string() +
+                 " --particles 10");
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("integrated"), std::string::npos) << r.out;
-  for (const char* f : {"poses.csv", "gm_points.csv", "map.yaml", "map.pgm", "map.png", "slam_summary.json"})
+  for (const char* f :
+       {"poses.csv", "gm_points.csv", "map.yaml", "map.pgm", "map.png", "slam_summary.json"})
     EXPECT_TRUE(fs::exists(tmp.path / "run" / f)) << f;
   const fs::path ref = log.parent_path() / "csail-reference.poses";
-  r = run("trajectory-eval --estimate " + (tmp.path / "run" / "poses.csv").string() + " --reference " +
-          ref.string() + " --json " + (tmp.path / "eval.json").string());
+  r = run("trajectory-eval --estimate " + (tmp.path / "run" / "poses.csv").string() +
+          " --reference " + ref.string() + " --json " + (tmp.path / "eval.json").string());
   EXPECT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("ATE"), std::string::npos) << r.out;
   EXPECT_TRUE(fs::exists(tmp.path / "eval.json"));

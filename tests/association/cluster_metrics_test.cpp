@@ -52,8 +52,7 @@ TEST(ClusterMetrics, SeenTwiceCountsFramesOfClusteredObservations) {
                                            obs(3, 2, 10), obs(4, 2, 10), obs(5, 2, 2)};
   observations[1].frame = 0;
   observations[2].frame = 1;
-  const ClusterMetrics m =
-      cluster_metrics({cluster(1, {0, 1}), cluster(2, {3, 4})}, observations);
+  const ClusterMetrics m = cluster_metrics({cluster(1, {0, 1}), cluster(2, {3, 4})}, observations);
   EXPECT_EQ(m.instances_seen_twice, 1);
   EXPECT_EQ(m.instances_exactly_one_cluster, 1);
   EXPECT_DOUBLE_EQ(m.completeness, (2.0 / 3.0 + 2.0 / 3.0) / 2.0);

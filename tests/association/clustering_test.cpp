@@ -160,7 +160,7 @@ TEST(Clustering, FreeSpaceMergingJoinsFragmentsWithUnseenFloorBetween) {
 
 TEST(StrayPoints, DropsSmallAndFarGroups) {
   std::vector<core::Vec2> pts;
-  for (int i = 0; i < 10; ++i) pts.emplace_back(0.1 * i, 0.0);  // the object: 10 points
+  for (int i = 0; i < 10; ++i) pts.emplace_back(0.1 * i, 0.0);       // the object: 10 points
   for (int i = 0; i < 4; ++i) pts.emplace_back(2.0 + 0.1 * i, 0.0);  // 4: kept at 0.3
   for (int i = 0; i < 2; ++i) pts.emplace_back(0.0, 1.0 + 0.1 * i);  // 2: too few
   for (int i = 0; i < 5; ++i) pts.emplace_back(9.0 + 0.1 * i, 0.0);  // 5, but 8.6 m away

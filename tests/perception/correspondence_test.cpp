@@ -78,10 +78,10 @@ TEST(Correspondence, DemoHallKeptPointsLandOnTheirInstance) {
   const io::Recording rec = io::Recording::open(ctxmap::testing::demo_recording());
   ASSERT_TRUE(rec.ground_truth() && rec.ground_truth()->has_masks && rec.ground_truth()->has_beams);
   const ChainResult r = correspondence_over_keyframes(rec, {});
-  std::printf("demo hall, %zu keyframes: correspondence %.4f of %zu points without the overlap "
-              "filter, %.4f of %zu kept with it\n",
-              r.keyframes, r.before.accuracy(), r.before.points, r.after.accuracy(),
-              r.after.points);
+  std::printf(
+      "demo hall, %zu keyframes: correspondence %.4f of %zu points without the overlap "
+      "filter, %.4f of %zu kept with it\n",
+      r.keyframes, r.before.accuracy(), r.before.points, r.after.accuracy(), r.after.points);
   ASSERT_GT(r.keyframes, 10u);
   ASSERT_GT(r.after.points, 10000u);
   // The rest are mostly beams that graze an object's edge and land a pixel beside its mask.
@@ -101,10 +101,11 @@ TEST(Correspondence, StrongParallaxSceneFilterRaisesAccuracy) {
   ProjectionConfig image_test_only;
   image_test_only.occluder_height = 0.0;
   const ChainResult paper = correspondence_over_keyframes(rec, image_test_only);
-  std::printf("parallax scene: correspondence %.4f without the filter, %.4f with the image "
-              "neighbourhood test alone, %.4f with the surface test (%zu of %zu points kept)\n",
-              r.before.accuracy(), paper.after.accuracy(), r.after.accuracy(), r.after.points,
-              r.before.points);
+  std::printf(
+      "parallax scene: correspondence %.4f without the filter, %.4f with the image "
+      "neighbourhood test alone, %.4f with the surface test (%zu of %zu points kept)\n",
+      r.before.accuracy(), paper.after.accuracy(), r.after.accuracy(), r.after.points,
+      r.before.points);
   ASSERT_GT(r.after.points, 2000u);
   EXPECT_GT(r.after.accuracy(), r.before.accuracy() + 0.05);
   EXPECT_GT(r.after.accuracy(), paper.after.accuracy() + 0.05);

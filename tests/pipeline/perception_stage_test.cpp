@@ -22,7 +22,8 @@ TEST(PerceptionStage, OracleMasksAndPosesGivePureClusters) {
   const io::Recording rec = io::Recording::open(ctxmap::testing::demo_recording());
   core::Trajectory poses;
   for (std::size_t i = 0; i < rec.frames().size(); ++i)
-    poses.push_back({rec.frames()[i].index, rec.frames()[i].stamp_ns, rec.ground_truth()->poses[i]});
+    poses.push_back(
+        {rec.frames()[i].index, rec.frames()[i].stamp_ns, rec.ground_truth()->poses[i]});
   PerceptionConfig pc;
   pc.segmentation.backend = "oracle";
   std::random_device rd;
@@ -74,7 +75,8 @@ TEST(PerceptionStage, MapPointsAddObservationsKeepClustersPure) {
   const io::Recording rec = io::Recording::open(ctxmap::testing::demo_recording());
   core::Trajectory poses;
   for (std::size_t i = 0; i < rec.frames().size(); ++i)
-    poses.push_back({rec.frames()[i].index, rec.frames()[i].stamp_ns, rec.ground_truth()->poses[i]});
+    poses.push_back(
+        {rec.frames()[i].index, rec.frames()[i].stamp_ns, rec.ground_truth()->poses[i]});
   std::random_device rd;
   const fs::path run = fs::temp_directory_path() / ("ctxmap-mappoints-" + std::to_string(rd()));
   SlamStageOptions so;
@@ -104,8 +106,9 @@ TEST(PerceptionStage, MalformedObservationsNameTheFile) {
   std::random_device rd;
   const fs::path run = fs::temp_directory_path() / ("ctxmap-obs-" + std::to_string(rd()));
   fs::create_directories(run);
-  std::ofstream(run / "observations.json") << "{\"format\": \"ctxmap-observations\", \"format_version\": 1, "
-                                              "\"observations\": [{\"id\": 0}]}";
+  std::ofstream(run / "observations.json")
+      << "{\"format\": \"ctxmap-observations\", \"format_version\": 1, "
+         "\"observations\": [{\"id\": 0}]}";
   try {
     read_observations(run / "observations.json");
     ADD_FAILURE() << "no error";

@@ -68,8 +68,8 @@ const io::Recording& demo() {
 }
 
 std::string answer(const std::string& cls, const std::string& movability) {
-  return nlohmann::json{{"object_class", cls}, {"movability", movability},
-                        {"short_explanation", "seen in the views"}}
+  return nlohmann::json{
+      {"object_class", cls}, {"movability", movability}, {"short_explanation", "seen in the views"}}
       .dump();
 }
 
@@ -124,9 +124,10 @@ TEST(ReasoningStage, ScriptedServerEveryCaseEndsInARecord) {
   server.push({.body = answer("pallet", "movable"), .tokens_in = 900, .tokens_out = 40});
   server.push({.body = "The views show a rack with uprights.\n" + answer("shelf", "immovable")});
   server.push({.body = "```json\n" + answer("forklift", "mobile") + "\n```"});
-  server.push({.body = "{\"object_class\": \"box\", \"movability\": "});            // broken
-  server.push({.body = answer("person", "walking")});                               // invalid
-  server.push({.status = 429, .body = reasoning::testing::error_body(429, "slow down"),
+  server.push({.body = "{\"object_class\": \"box\", \"movability\": "});  // broken
+  server.push({.body = answer("person", "walking")});                     // invalid
+  server.push({.status = 429,
+               .body = reasoning::testing::error_body(429, "slow down"),
                .retry_after = "1"});
   server.push({.body = answer("box", "Movable")});
   server.push({.status = 500, .body = reasoning::testing::error_body(500, "oops")});
@@ -161,8 +162,8 @@ TEST(ReasoningStage, ScriptedServerEveryCaseEndsInARecord) {
   expect(4, "unknown", "unknown", "unknown", 1);
   expect(5, "box", "movable", "ok", 2);  // 429, Retry-After 1 s, then the answer
   EXPECT_GE(recs[5]["latency_s"].get<double>(), 1.0);
-  expect(6, "amr", "mobile", "ok", 2);  // 500, then "dynamic" read as mobile
-  expect(7, "barrier", "immovable", "ok", 2);  // timed out once
+  expect(6, "amr", "mobile", "ok", 2);           // 500, then "dynamic" read as mobile
+  expect(7, "barrier", "immovable", "ok", 2);    // timed out once
   expect(8, "unknown", "unknown", "failed", 1);  // 400: not worth a retry
   EXPECT_NE(recs[8]["error"].get<std::string>().find("400"), std::string::npos);
   for (int k = 9; k < clusters; ++k) expect(k, "box", "movable", "ok", 1);

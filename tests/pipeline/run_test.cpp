@@ -32,7 +32,8 @@ TEST(RunPipeline, AllStagesThenResumeRules) {
   RunOptions quiet;
   quiet.quiet = true;
   const auto first = run_pipeline(rec, out, config, quiet);
-  ASSERT_EQ(redone(first), (std::vector<std::string>{"slam", "segment", "cluster", "reason", "fuse", "eval"}));
+  ASSERT_EQ(redone(first),
+            (std::vector<std::string>{"slam", "segment", "cluster", "reason", "fuse", "eval"}));
   for (const char* f : {"semantic_map.ply", "semantic_map.csv", "objects.json", "semantic_map.png",
                         "movability_map.png", "metrics.json", "metrics.md", "run_summary.json",
                         "semantic_map_vs_gt.png"})
@@ -62,7 +63,8 @@ TEST(RunPipeline, AllStagesThenResumeRules) {
   EXPECT_EQ(redone(run_pipeline(rec, out, config, quiet)), (std::vector<std::string>{"reason"}));
   // A changed section redoes its stage and whatever its outputs change.
   config.fusion.tolerance_cells = 2;
-  EXPECT_EQ(redone(run_pipeline(rec, out, config, quiet)), (std::vector<std::string>{"fuse", "eval"}));
+  EXPECT_EQ(redone(run_pipeline(rec, out, config, quiet)),
+            (std::vector<std::string>{"fuse", "eval"}));
   fs::remove_all(out);
 }
 

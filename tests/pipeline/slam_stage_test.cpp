@@ -24,7 +24,8 @@ namespace fs = std::filesystem;
 struct TempDir {
   TempDir() {
     std::random_device rd;
-    path = fs::temp_directory_path() / ("ctxmap-slamstage-" + std::to_string(rd()) + std::to_string(rd()));
+    path = fs::temp_directory_path() /
+           ("ctxmap-slamstage-" + std::to_string(rd()) + std::to_string(rd()));
   }
   ~TempDir() {
     std::error_code ec;
@@ -48,7 +49,8 @@ TEST(SlamStage, DemoHallMapAgreesWithTheTrueOccupancy) {
   TempDir out;
   const SlamStageSummary s = run_slam_stage(frames, options, out.path);
   EXPECT_EQ(s.source, "slam");
-  for (const char* f : {"poses.csv", "gm_points.csv", "map.yaml", "map.pgm", "map.png", "slam_summary.json"})
+  for (const char* f :
+       {"poses.csv", "gm_points.csv", "map.yaml", "map.pgm", "map.png", "slam_summary.json"})
     EXPECT_TRUE(fs::exists(out.path / f)) << f;
   const core::Trajectory est = io::read_trajectory(out.path / "poses.csv");
   ASSERT_EQ(est.size(), rec.frames().size());
@@ -57,7 +59,8 @@ TEST(SlamStage, DemoHallMapAgreesWithTheTrueOccupancy) {
 
   // The map frame is the first pose's; bring the estimate into the world frame by that anchor and
   // rebuild the grid there, so its cells line up with the simulator's truth.
-  const core::Pose2 world_from_map = options.ground_truth->front().pose * est.front().pose.inverse();
+  const core::Pose2 world_from_map =
+      options.ground_truth->front().pose * est.front().pose.inverse();
   core::Trajectory in_world = est;
   for (auto& p : in_world) p.pose = world_from_map * p.pose;
   const slam::OccupancyGrid g = slam::build_occupancy_grid(frames, in_world, options.grid);
@@ -78,7 +81,8 @@ TEST(SlamStage, DemoHallMapAgreesWithTheTrueOccupancy) {
     }
   ASSERT_GT(occupied, 1000);
   const double agreement = double(near_truth) / occupied;
-  std::printf("SLAM map: %ld occupied cells, %.4f within one cell of true occupancy\n", occupied, agreement);
+  std::printf("SLAM map: %ld occupied cells, %.4f within one cell of true occupancy\n", occupied,
+              agreement);
   EXPECT_GE(agreement, 0.95);
 }
 

@@ -32,9 +32,9 @@ Scene make_scene(int width = 320, int height = 240, cv::Point centre = {200, 120
   s.image.create(height, width, CV_8UC3);
   for (int y = 0; y < height; ++y)
     for (int x = 0; x < width; ++x)
-      s.image.at<cv::Vec3b>(y, x) = cv::Vec3b(static_cast<uchar>(40 + (x * 7) % 120),
-                                              static_cast<uchar>(60 + (y * 5) % 100),
-                                              static_cast<uchar>(80 + ((x + y) * 3) % 90));
+      s.image.at<cv::Vec3b>(y, x) =
+          cv::Vec3b(static_cast<uchar>(40 + (x * 7) % 120), static_cast<uchar>(60 + (y * 5) % 100),
+                    static_cast<uchar>(80 + ((x + y) * 3) % 90));
   s.mask = cv::Mat::zeros(height, width, CV_8UC1);
   cv::circle(s.mask, centre, radius, cv::Scalar(255), cv::FILLED);
   s.box = cv::boundingRect(s.mask);
@@ -233,8 +233,8 @@ TEST(CompositeExample, WritesTheDocsExample) {
   const std::string jpeg = encode_jpeg(composite, CompositeConfig{}.jpeg_quality);
   std::ofstream(out_path, std::ios::binary) << jpeg;
   std::cout << "frame index " << rec.frames()[best_row].index << ", mask area " << best_area
-            << " px, composite " << composite.cols << "x" << composite.rows << ", "
-            << jpeg.size() << " bytes -> " << out_path << "\n";
+            << " px, composite " << composite.cols << "x" << composite.rows << ", " << jpeg.size()
+            << " bytes -> " << out_path << "\n";
 }
 
 }  // namespace

@@ -39,40 +39,38 @@ struct FakeStep {
 struct ReceivedRequest {
   std::string route;  // "openai" or "gemini"
   std::string path;
-  std::string authorization;   // the Authorization header, empty when absent
-  std::string goog_api_key;    // the x-goog-api-key header, empty when absent
-  nlohmann::json body;         // null when it did not parse
-  int images = 0;              // decoded JPEG images
+  std::string authorization;  // the Authorization header, empty when absent
+  std::string goog_api_key;   // the x-goog-api-key header, empty when absent
+  nlohmann::json body;        // null when it did not parse
+  int images = 0;             // decoded JPEG images
 };
 
 // {"choices": [{"message": {"role": "assistant", "content": ...}}], "usage": {...}}
 inline std::string openai_success_body(const std::string& content, int tokens_in = 0,
                                        int tokens_out = 0) {
-  nlohmann::json j = {
-      {"id", "chatcmpl-fake"},
-      {"object", "chat.completion"},
-      {"choices",
-       {{{"index", 0},
-         {"message", {{"role", "assistant"}, {"content", content}}},
-         {"finish_reason", "stop"}}}},
-      {"usage",
-       {{"prompt_tokens", tokens_in},
-        {"completion_tokens", tokens_out},
-        {"total_tokens", tokens_in + tokens_out}}}};
+  nlohmann::json j = {{"id", "chatcmpl-fake"},
+                      {"object", "chat.completion"},
+                      {"choices",
+                       {{{"index", 0},
+                         {"message", {{"role", "assistant"}, {"content", content}}},
+                         {"finish_reason", "stop"}}}},
+                      {"usage",
+                       {{"prompt_tokens", tokens_in},
+                        {"completion_tokens", tokens_out},
+                        {"total_tokens", tokens_in + tokens_out}}}};
   return j.dump();
 }
 
 // {"candidates": [{"content": {"parts": [{"text": ...}]}}], "usageMetadata": {...}}
 inline std::string gemini_success_body(const std::string& content, int tokens_in = 0,
                                        int tokens_out = 0) {
-  nlohmann::json j = {
-      {"candidates",
-       {{{"content", {{"role", "model"}, {"parts", {{{"text", content}}}}}},
-         {"finishReason", "STOP"}}}},
-      {"usageMetadata",
-       {{"promptTokenCount", tokens_in},
-        {"candidatesTokenCount", tokens_out},
-        {"totalTokenCount", tokens_in + tokens_out}}}};
+  nlohmann::json j = {{"candidates",
+                       {{{"content", {{"role", "model"}, {"parts", {{{"text", content}}}}}},
+                         {"finishReason", "STOP"}}}},
+                      {"usageMetadata",
+                       {{"promptTokenCount", tokens_in},
+                        {"candidatesTokenCount", tokens_out},
+                        {"totalTokenCount", tokens_in + tokens_out}}}};
   return j.dump();
 }
 
@@ -106,10 +104,9 @@ inline std::optional<std::string> base64_decode(const std::string& text) {
         return std::nullopt;
       }
     }
-    const std::uint32_t n = static_cast<std::uint32_t>(v[0]) << 18 |
-                            static_cast<std::uint32_t>(v[1]) << 12 |
-                            static_cast<std::uint32_t>(v[2]) << 6 |
-                            static_cast<std::uint32_t>(v[3]);
+    const std::uint32_t n =
+        static_cast<std::uint32_t>(v[0]) << 18 | static_cast<std::uint32_t>(v[1]) << 12 |
+        static_cast<std::uint32_t>(v[2]) << 6 | static_cast<std::uint32_t>(v[3]);
     out += static_cast<char>((n >> 16) & 0xff);
     if (pad < 2) out += static_cast<char>((n >> 8) & 0xff);
     if (pad < 1) out += static_cast<char>(n & 0xff);
@@ -133,14 +130,12 @@ class FakeVlmServer {
   int latency_ms = 0;  // added to every request
 
   FakeVlmServer() {
-    server_.Post("/v1/chat/completions",
-                 [this](const httplib::Request& req, httplib::Response& res) {
-                   serve_openai(req, res);
-                 });
-    server_.Post(R"(/v1beta/models/([^/]+):generateContent)",
-                 [this](const httplib::Request& req, httplib::Response& res) {
-                   serve_gemini(req, res);
-                 });
+    server_.Post(
+        "/v1/chat/completions",
+        [this](const httplib::Request& req, httplib::Response& res) { serve_openai(req, res); });
+    server_.Post(
+        R"(/v1beta/models/([^/]+):generateContent)",
+        [this](const httplib::Request& req, httplib::Response& res) { serve_gemini(req, res); });
     port_ = server_.bind_to_any_port("127.0.0.1");
     thread_ = std::thread([this] { server_.listen_after_bind(); });
     // httplib's stop() does nothing before the accept loop runs, so a server destroyed right away
@@ -197,8 +192,12 @@ class FakeVlmServer {
   }
 
   void serve_openai(const httplib::Request& req, httplib::Response& res) {
-    ReceivedRequest r{"openai", req.path, req.get_header_value("Authorization"),
-                      req.get_header_value("x-goog-api-key"), nullptr, 0};
+    ReceivedRequest r{"openai",
+                      req.path,
+                      req.get_header_value("Authorization"),
+                      req.get_header_value("x-goog-api-key"),
+                      nullptr,
+                      0};
     const std::string expected_auth =
         expected_openai_key.empty() ? "" : "Bearer " + expected_openai_key;
     if (r.authorization != expected_auth)
@@ -228,10 +227,9 @@ class FakeVlmServer {
           if (type == "text") {
             text = part.contains("text") && part["text"].is_string() && !part["text"].empty();
           } else if (type == "image_url") {
-            const std::string url =
-                part.contains("image_url") && part["image_url"].is_object()
-                    ? part["image_url"].value("url", "")
-                    : "";
+            const std::string url = part.contains("image_url") && part["image_url"].is_object()
+                                        ? part["image_url"].value("url", "")
+                                        : "";
             static const std::string kPrefix = "data:image/jpeg;base64,";
             if (url.rfind(kPrefix, 0) != 0)
               violation(where + ": image_url is not a JPEG data URL");
@@ -258,8 +256,12 @@ class FakeVlmServer {
   }
 
   void serve_gemini(const httplib::Request& req, httplib::Response& res) {
-    ReceivedRequest r{"gemini", req.path, req.get_header_value("Authorization"),
-                      req.get_header_value("x-goog-api-key"), nullptr, 0};
+    ReceivedRequest r{"gemini",
+                      req.path,
+                      req.get_header_value("Authorization"),
+                      req.get_header_value("x-goog-api-key"),
+                      nullptr,
+                      0};
     if (!expected_gemini_key.empty() && r.goog_api_key != expected_gemini_key)
       violation("gemini: x-goog-api-key header is not the expected one");
     if (req.has_param("key")) violation("gemini: key in the URL");

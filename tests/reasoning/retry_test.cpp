@@ -19,7 +19,6 @@ bool contains(const std::string& text, const std::string& part) {
   return text.find(part) != std::string::npos;
 }
 
-
 class ScriptedBackend : public VlmBackend {
  public:
   explicit ScriptedBackend(std::vector<VlmAttempt> script)

@@ -108,8 +108,8 @@ TEST(ViewSelection, RespectsMaxViews) {
 }
 
 TEST(ViewSelection, SkipsSmallMasksUnlessNoneIsLargeEnough) {
-  std::vector<ViewCandidate> v = {at_angle(0, 0, 5000), at_angle(1, 180, 300),
-                                  at_angle(2, 90, 450), at_angle(3, 270, 100)};
+  std::vector<ViewCandidate> v = {at_angle(0, 0, 5000), at_angle(1, 180, 300), at_angle(2, 90, 450),
+                                  at_angle(3, 270, 100)};
   ViewSelectionConfig c;  // min_mask_area 400
   EXPECT_EQ(select_views(v, c), (std::vector<std::size_t>{0, 2}));
   // None reaches the minimum: all take part rather than the object getting no view.

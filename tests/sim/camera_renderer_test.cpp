@@ -19,7 +19,8 @@ class CameraRendererTest : public ::testing::Test {
 
 TEST_F(CameraRendererTest, MaskAndDepthMatchTheGeometry) {
   const CameraRenderer renderer(world, camera);
-  // Camera at (5, 4.5, 0.5) looking along -y at the box face y = 3 (1.5 m away, box spans x 4.5..5.5).
+  // Camera at (5, 4.5, 0.5) looking along -y at the box face y = 3 (1.5 m away, box spans
+  // x 4.5..5.5).
   core::Iso3 world_from_body = core::Iso3::Identity();
   world_from_body.linear() = core::rotation_rpy(0, 0, -std::numbers::pi / 2);
   world_from_body.translation() = core::Vec3(5.0, 4.5, 0.5);

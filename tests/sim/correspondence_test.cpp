@@ -14,7 +14,9 @@ namespace {
 
 class DemoHall : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() { scene_ = new Scene(load_scene(ctxmap::testing::demo_scene_path())); }
+  static void SetUpTestSuite() {
+    scene_ = new Scene(load_scene(ctxmap::testing::demo_scene_path()));
+  }
   static void TearDownTestSuite() { delete scene_; }
   static Scene* scene_;
   const std::filesystem::path dir_ = ctxmap::testing::demo_recording();
@@ -50,7 +52,8 @@ TEST_F(DemoHall, VisibleLaserHitsProjectOntoTheirInstance) {
         const auto hit = world.cast(cam, to.normalized(), 1e6);
         if (!hit || hit->t < to.norm() - 0.1) continue;
         ++visible;
-        const int u = static_cast<int>(std::lround(px->x())), v = static_cast<int>(std::lround(px->y()));
+        const int u = static_cast<int>(std::lround(px->x())),
+                  v = static_cast<int>(std::lround(px->y()));
         const bool ok = mask.at<std::uint16_t>(v, u) == ids[b];
         agree += ok;
         if (ids[b] != 0) {
@@ -62,7 +65,8 @@ TEST_F(DemoHall, VisibleLaserHitsProjectOntoTheirInstance) {
   }
   ASSERT_GT(visible, 10000);
   ASSERT_GT(visible_objects, 1000);
-  const double rate = double(agree) / visible, object_rate = double(agree_objects) / visible_objects;
+  const double rate = double(agree) / visible,
+               object_rate = double(agree_objects) / visible_objects;
   std::printf("correspondence: %.4f of %ld visible hits, %.4f of %ld object hits\n", rate, visible,
               object_rate, visible_objects);
   EXPECT_GE(rate, 0.99);

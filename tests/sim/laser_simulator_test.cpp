@@ -34,12 +34,13 @@ TEST_F(LaserSimulatorTest, RangesEqualAnalyticDistancesToWallsBoxAndCylinder) {
   const SimulatedScan s = laser.scan(pose, rng, /*noise=*/false);
   const auto& ls = laser.spec();
   auto beam = [&](double deg) {
-    return static_cast<int>(std::lround((deg * std::numbers::pi / 180.0 - ls.angle_min) / ls.angle_increment));
+    return static_cast<int>(
+        std::lround((deg * std::numbers::pi / 180.0 - ls.angle_min) / ls.angle_increment));
   };
-  EXPECT_NEAR(s.ranges[beam(0)], 5.0, 1e-5);      // east wall x = 10
-  EXPECT_NEAR(s.ranges[beam(180)], 5.0, 1e-5);    // west wall x = 0
-  EXPECT_NEAR(s.ranges[beam(-90)], 1.0, 1e-5);    // box face y = 3
-  EXPECT_NEAR(s.ranges[beam(90)], 1.7, 1e-5);     // cylinder front at y = 5.7
+  EXPECT_NEAR(s.ranges[beam(0)], 5.0, 1e-5);    // east wall x = 10
+  EXPECT_NEAR(s.ranges[beam(180)], 5.0, 1e-5);  // west wall x = 0
+  EXPECT_NEAR(s.ranges[beam(-90)], 1.0, 1e-5);  // box face y = 3
+  EXPECT_NEAR(s.ranges[beam(90)], 1.7, 1e-5);   // cylinder front at y = 5.7
   EXPECT_EQ(s.ids[beam(-90)], 1);
   EXPECT_EQ(s.ids[beam(90)], 2);
   EXPECT_EQ(s.ids[beam(0)], 0);
@@ -62,7 +63,8 @@ TEST_F(LaserSimulatorTest, CylinderRangeMatchesCircleIntersection) {
   pose.translation() = core::Vec3(5.0, 4.0, 0.3);
   const SimulatedScan s = laser.scan(pose, rng, false);
   const auto& ls = laser.spec();
-  // Beam at angle a from (5, 4) towards the circle centred (5, 6), r = 0.3: solve |o + t d - c| = r.
+  // Beam at angle a from (5, 4) towards the circle centred (5, 6), r = 0.3: solve |o + t d - c| =
+  // r.
   for (double deg : {85.0, 88.0, 92.0, 95.0}) {
     const double a = deg * std::numbers::pi / 180.0;
     const double dx = std::cos(a), dy = std::sin(a);
@@ -80,7 +82,8 @@ TEST_F(LaserSimulatorTest, BeamsAboveAnObjectPassOverIt) {
   pose.translation() = core::Vec3(5.0, 4.0, 1.5);  // above the 1 m box, below the 2 m pillar
   const SimulatedScan s = laser.scan(pose, rng, false);
   const auto& ls = laser.spec();
-  const int south = static_cast<int>(std::lround((-std::numbers::pi / 2 - ls.angle_min) / ls.angle_increment));
+  const int south =
+      static_cast<int>(std::lround((-std::numbers::pi / 2 - ls.angle_min) / ls.angle_increment));
   EXPECT_NEAR(s.ranges[south], 4.0, 1e-5);
   EXPECT_EQ(s.ids[south], 0);
 }
@@ -93,7 +96,8 @@ TEST_F(LaserSimulatorTest, NoiseHasConfiguredSpreadAndOutOfRangeIsInfinite) {
   core::Iso3 pose = core::Iso3::Identity();
   pose.translation() = core::Vec3(5.0, 4.0, 0.3);
   const auto& ls = laser.spec();
-  const int south = static_cast<int>(std::lround((-std::numbers::pi / 2 - ls.angle_min) / ls.angle_increment));
+  const int south =
+      static_cast<int>(std::lround((-std::numbers::pi / 2 - ls.angle_min) / ls.angle_increment));
   const int east = static_cast<int>(std::lround(-ls.angle_min / ls.angle_increment));
   double sum = 0, sum2 = 0;
   const int n = 2000;

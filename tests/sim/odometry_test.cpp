@@ -45,7 +45,7 @@ TEST(Odometry, HeadingDriftHasConfiguredBiasAndRandomWalk) {
     OdometrySimulator odo(spec, 1000 + i);
     return drive_straight(odo, 10.0, 0.04).theta;
   });
-  EXPECT_NEAR(st.mean, 0.05, 0.002);                      // bias * 10 m
+  EXPECT_NEAR(st.mean, 0.05, 0.002);                       // bias * 10 m
   EXPECT_NEAR(st.stddev, 0.01 * std::sqrt(10.0), 0.0025);  // sigma * sqrt(10 m)
 }
 

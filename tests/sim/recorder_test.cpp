@@ -45,7 +45,7 @@ TEST(Recorder, SameSeedSameBytesOtherSeedOtherNoise) {
   const auto fa = read_tree(a.path), fb = read_tree(b.path), fc = read_tree(c.path);
   ASSERT_GT(fa.size(), 10u);
   EXPECT_EQ(fa, fb);
-  EXPECT_NE(fa.at("frames.csv"), fc.at("frames.csv"));  // odometry noise differs
+  EXPECT_NE(fa.at("frames.csv"), fc.at("frames.csv"));      // odometry noise differs
   EXPECT_EQ(fa.at("gt/poses.csv"), fc.at("gt/poses.csv"));  // the true motion does not
   // 1.5 m at 0.5 m/s = 3 s at 10 Hz: 31 frames, images at 5 Hz: 16.
   EXPECT_EQ(s.frames, 31);
@@ -104,7 +104,8 @@ TEST(Recorder, ExistingOutputIsRefusedAndLeftUntouched) {
   EXPECT_TRUE(fs::exists(dir.path / "keep.txt"));
   // No staging directory is left beside it.
   for (const auto& e : fs::directory_iterator(dir.path.parent_path()))
-    EXPECT_EQ(e.path().filename().string().find(dir.path.filename().string() + ".tmp"), std::string::npos);
+    EXPECT_EQ(e.path().filename().string().find(dir.path.filename().string() + ".tmp"),
+              std::string::npos);
 }
 
 }  // namespace

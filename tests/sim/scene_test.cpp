@@ -65,7 +65,8 @@ TEST(Scene, EveryShippedSceneLoadsAndBuilds) {
 
 TEST(Scene, ErrorsNameFileLineAndField) {
   // Unknown key (a typo) on line 3.
-  std::string e = error_of("name: x\nhall:\n  size_xx: 3\nroute: {waypoints: [{x: 0, y: 0}, {x: 1, y: 0}]}\n");
+  std::string e =
+      error_of("name: x\nhall:\n  size_xx: 3\nroute: {waypoints: [{x: 0, y: 0}, {x: 1, y: 0}]}\n");
   EXPECT_NE(e.find("bad.yaml:3"), std::string::npos) << e;
   EXPECT_NE(e.find("hall.size_xx"), std::string::npos) << e;
   // Wrong type.
@@ -92,25 +93,32 @@ TEST(Scene, ErrorsNameFileLineAndField) {
 TEST(Scene, RejectsInconsistentObjects) {
   const std::string route = "route: {waypoints: [{x: 0, y: 0}, {x: 1, y: 0}]}\n";
   EXPECT_NE(error_of("name: x\nobjects:\n  - {id: 1, class: a, movability: movable, prefab: box}\n"
-                     "  - {id: 1, class: b, movability: movable, prefab: box}\n" + route)
+                     "  - {id: 1, class: b, movability: movable, prefab: box}\n" +
+                     route)
                 .find("duplicate instance id"),
             std::string::npos);
-  EXPECT_NE(error_of("name: x\nobjects:\n  - {id: 1, class: a, movability: movable, prefab: crate}\n" + route)
-                .find("unknown prefab"),
-            std::string::npos);
-  EXPECT_NE(error_of("name: x\nobjects:\n  - {id: 1, class: a, movability: movable, prefab: box, on: nothing}\n" + route)
+  EXPECT_NE(
+      error_of("name: x\nobjects:\n  - {id: 1, class: a, movability: movable, prefab: crate}\n" +
+               route)
+          .find("unknown prefab"),
+      std::string::npos);
+  EXPECT_NE(error_of("name: x\nobjects:\n  - {id: 1, class: a, movability: movable, prefab: box, "
+                     "on: nothing}\n" +
+                     route)
                 .find("no object named"),
             std::string::npos);
   EXPECT_NE(error_of("name: x\nobjects:\n"
                      "  - {id: 1, name: a, class: a, movability: movable, prefab: box, on: b}\n"
-                     "  - {id: 2, name: b, class: b, movability: movable, prefab: box, on: a}\n" + route)
+                     "  - {id: 2, name: b, class: b, movability: movable, prefab: box, on: a}\n" +
+                     route)
                 .find("loop"),
             std::string::npos);
   EXPECT_NE(error_of("name: x\nobjects:\n  - {id: 1, class: a, movability: movable}\n" + route)
                 .find("needs a prefab or at least one part"),
             std::string::npos);
-  EXPECT_NE(error_of("name: x\nroute: {waypoints: [{x: 0, y: 0}]}\n").find("at least two waypoints"),
-            std::string::npos);
+  EXPECT_NE(
+      error_of("name: x\nroute: {waypoints: [{x: 0, y: 0}]}\n").find("at least two waypoints"),
+      std::string::npos);
 }
 
 TEST(Scene, CarriedObjectsStandOnTheirCarrier) {

@@ -54,7 +54,8 @@ TEST(LikelihoodField, CopiesSharePatchesUntilOneWrites) {
 TEST(LikelihoodField, GrowsInEveryDirection) {
   LikelihoodField f(0.05, 0.05);
   f.insert({core::Vec2(0, 0), core::Vec2(-30, -20), core::Vec2(40, 25)});
-  EXPECT_NEAR(f.value(core::Vec2(-30, -20) + core::Vec2(0.025, 0.025)), f.value(core::Vec2(0.025, 0.025)), 0.2);
+  EXPECT_NEAR(f.value(core::Vec2(-30, -20) + core::Vec2(0.025, 0.025)),
+              f.value(core::Vec2(0.025, 0.025)), 0.2);
   EXPECT_GT(f.value(core::Vec2(40.0, 25.0)), 0.3);
 }
 

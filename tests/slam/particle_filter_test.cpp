@@ -9,8 +9,8 @@
 
 #include "ctxmap/eval/trajectory_metrics.hpp"
 #include "ctxmap/io/carmen.hpp"
-#include "ctxmap/io/recording.hpp"
 #include "ctxmap/io/poses_csv.hpp"
+#include "ctxmap/io/recording.hpp"
 #include "ctxmap/sim/recorder.hpp"
 #include "ctxmap/slam/input.hpp"
 #include "ctxmap/slam/run_slam.hpp"
@@ -82,7 +82,8 @@ route:
   turn_rate: 0.6
   waypoints: [{x: 1.2, y: 1.2}, {x: 12.8, y: 1.2}, {x: 12.8, y: 8.8}, {x: 1.2, y: 8.8}, {x: 1.2, y: 1.2}, {x: 8.0, y: 1.2}]
 )";
-  const fs::path dir = fs::temp_directory_path() / ("ctxmap-corridor-" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("ctxmap-corridor-" + std::to_string(::getpid()));
   sim::SimulateOptions o;
   o.out = dir;
   o.overwrite = true;
@@ -132,8 +133,8 @@ TEST(ParticleFilter, IntelRelationErrorMatchesTheReference) {
   const auto ref = eval::evaluate_relations(
       eval::TimedTrajectory(io::read_trajectory(dir / "intel-reference.poses")), relations);
   std::printf("intel: ours %.4f m %.3f deg, reference %.4f m %.3f deg (%zu relations)\n",
-              ours.trans_mean, ours.rot_mean * 180 / M_PI, ref.trans_mean, ref.rot_mean * 180 / M_PI,
-              ours.used);
+              ours.trans_mean, ours.rot_mean * 180 / M_PI, ref.trans_mean,
+              ref.rot_mean * 180 / M_PI, ours.used);
   EXPECT_EQ(ours.used, ref.used);
   EXPECT_LE(ours.trans_mean, 1.05 * ref.trans_mean);
   EXPECT_LE(ours.rot_mean, 1.05 * ref.rot_mean);

@@ -12,7 +12,8 @@ std::vector<core::Vec2> room_points() {
   std::vector<core::Vec2> pts;
   for (double x = -4; x <= 4; x += 0.05) pts.emplace_back(x, 3.0);
   for (double y = -3; y <= 3; y += 0.05) pts.emplace_back(4.0, y);
-  for (double a = 0; a < 2 * M_PI; a += 0.2) pts.emplace_back(-1.0 + 0.3 * std::cos(a), -1.0 + 0.3 * std::sin(a));
+  for (double a = 0; a < 2 * M_PI; a += 0.2)
+    pts.emplace_back(-1.0 + 0.3 * std::cos(a), -1.0 + 0.3 * std::sin(a));
   return pts;
 }
 

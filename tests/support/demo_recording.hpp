@@ -13,7 +13,9 @@
 
 namespace ctxmap::testing {
 
-inline std::string demo_scene_path() { return CTXMAP_SOURCE_DIR "/scenes/demo_hall.yaml"; }
+inline std::string demo_scene_path() {
+  return CTXMAP_SOURCE_DIR "/scenes/demo_hall.yaml";
+}
 
 // Records a scene of scenes/ into a private temporary directory, removed at exit: for small scenes
 // a test needs whole (the demo hall is shared through ctest's fixture instead).

@@ -78,7 +78,6 @@ bool enough_points(const Observation& o, int min_points) {
   return static_cast<std::int64_t>(o.points.size()) >= min_points;
 }
 
-
 // Step 2 of cluster_observations: merges the groups of `sets` over the regions of `active`.
 // `index`: cell -> observations whose region holds it.
 void merge_by_overlap(const std::vector<Observation>& observations, const std::vector<int>& active,
@@ -170,12 +169,14 @@ std::pair<double, double> min_area_rectangle(const std::vector<CellPoint>& hull)
   for (std::size_t e = 0; e < hull.size(); ++e) {
     const CellPoint& a = hull[e];
     const CellPoint& b = hull[(e + 1) % hull.size()];
-    const double dx = static_cast<double>(b.first - a.first), dy = static_cast<double>(b.second - a.second);
+    const double dx = static_cast<double>(b.first - a.first),
+                 dy = static_cast<double>(b.second - a.second);
     const double len = std::hypot(dx, dy);
     if (len == 0) continue;
     double u0 = std::numeric_limits<double>::infinity(), u1 = -u0, v0 = u0, v1 = -u0;
     for (const CellPoint& p : hull) {
-      const double u = (p.first * dx + p.second * dy) / len, v = (-p.first * dy + p.second * dx) / len;
+      const double u = (p.first * dx + p.second * dy) / len,
+                   v = (-p.first * dy + p.second * dx) / len;
       u0 = std::min(u0, u), u1 = std::max(u1, u), v0 = std::min(v0, v), v1 = std::max(v1, v);
     }
     if ((u1 - u0) * (v1 - v0) < best_area) {
@@ -218,16 +219,16 @@ bool free_space_consistent(const Footprint& a, const Footprint& b, const FreeSpa
                                     cell_key(static_cast<int>(x), static_cast<int>(y))))
         continue;
       ++inside;
-      free += grid.is_free(core::Vec2((static_cast<double>(x) + 0.5) * res,
-                                      (static_cast<double>(y) + 0.5) * res));
+      free += grid.is_free(
+          core::Vec2((static_cast<double>(x) + 0.5) * res, (static_cast<double>(y) + 0.5) * res));
     }
   return static_cast<double>(free) <= config.max_free_fraction * static_cast<double>(inside);
 }
 
 // Step 3 of cluster_observations.
 void merge_by_free_space(const std::vector<Observation>& observations,
-                         const std::vector<int>& active, UnionFind& sets,
-                         const FreeSpaceGrid& grid, const ClusteringConfig& config) {
+                         const std::vector<int>& active, UnionFind& sets, const FreeSpaceGrid& grid,
+                         const ClusteringConfig& config) {
   struct Group {
     int root = 0;
     Footprint cells;
@@ -292,11 +293,11 @@ std::vector<Cluster> cluster_observations(std::vector<Observation>& observations
   std::vector<int> active;
   for (int i = 0; i < n; ++i) {
     Observation& o = observations[i];
-    o.points = drop_stray_points(o.points, config.stray_gap, config.stray_keep,
-                                 config.max_object_length);
+    o.points =
+        drop_stray_points(o.points, config.stray_gap, config.stray_keep, config.max_object_length);
     o.footprint = make_footprint(o.points, config.resolution, config.dilation_cells);
-    o.region = make_region(o.footprint, o.points, o.viewpoint, config.occluded_depth,
-                           config.resolution);
+    o.region =
+        make_region(o.footprint, o.points, o.viewpoint, config.occluded_depth, config.resolution);
     if (enough_points(o, config.min_points)) active.push_back(i);
   }
 

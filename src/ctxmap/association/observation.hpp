@@ -16,13 +16,17 @@ using Footprint = std::vector<std::int64_t>;
 inline std::int64_t cell_key(int cx, int cy) {
   return (static_cast<std::int64_t>(cx) << 32) | static_cast<std::uint32_t>(cy);
 }
-inline int cell_x(std::int64_t key) { return static_cast<int>(key >> 32); }
-inline int cell_y(std::int64_t key) { return static_cast<int>(static_cast<std::uint32_t>(key & 0xffffffff)); }
+inline int cell_x(std::int64_t key) {
+  return static_cast<int>(key >> 32);
+}
+inline int cell_y(std::int64_t key) {
+  return static_cast<int>(static_cast<std::uint32_t>(key & 0xffffffff));
+}
 
 struct Observation {
-  int id = 0;     // position in the observation list
-  int frame = 0;  // frame index (recording)
-  int mask = 0;   // mask index within that frame
+  int id = 0;                      // position in the observation list
+  int frame = 0;                   // frame index (recording)
+  int mask = 0;                    // mask index within that frame
   std::vector<core::Vec2> points;  // kept laser points inside the mask, map frame
   // Where the camera stood (map frame), for the cells hidden behind the points; NaN when unknown.
   core::Vec2 viewpoint{std::numeric_limits<double>::quiet_NaN(),

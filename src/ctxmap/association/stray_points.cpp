@@ -49,7 +49,8 @@ std::vector<core::Vec2> drop_stray_points(const std::vector<core::Vec2>& points,
   std::size_t largest = 0, largest_root = 0;
   for (const auto& [key, i] : by_cell) {
     const std::size_t root = find(i), size = ++size_of[root];
-    if (size > largest || (size == largest && root < largest_root)) largest = size, largest_root = root;
+    if (size > largest || (size == largest && root < largest_root))
+      largest = size, largest_root = root;
   }
   core::Vec2 centre = core::Vec2::Zero();
   for (const auto& [key, i] : by_cell)

@@ -22,7 +22,8 @@ struct CameraModel {
   double fx = 0.0, fy = 0.0, cx = 0.0, cy = 0.0;
   Distortion distortion;
 
-  // A distortion-free camera of the given size and horizontal field of view, principal point centred.
+  // A distortion-free camera of the given size and horizontal field of view, principal point
+  // centred.
   static CameraModel from_fov(int width, int height, double horizontal_fov_rad);
 
   // Normalized (x/z, y/z) -> distorted normalized coordinates.
@@ -30,7 +31,8 @@ struct CameraModel {
   // Inverse of distort by fixed-point iteration; exact to ~1e-12 for realistic lenses.
   Vec2 undistort(const Vec2& xd) const;
 
-  // Optical-frame point -> pixel. Empty when the point is not in front of the camera (z <= min_depth).
+  // Optical-frame point -> pixel. Empty when the point is not in front of the camera (z <=
+  // min_depth).
   std::optional<Vec2> project(const Vec3& p_optical, double min_depth = 1e-6) const;
   // Pixel -> unit ray direction in the optical frame (undistorted).
   Vec3 pixel_ray(double u, double v) const;

@@ -39,7 +39,9 @@ void visit_fields(V& v, XyzRpy& p) {
 
 class YamlReader;
 template <class T>
-concept Visitable = requires(YamlReader& r, T& t) { visit_fields(r, t); };
+concept Visitable = requires(YamlReader& r, T& t) {
+  visit_fields(r, t);
+};
 
 // Human-readable scalar/sequence conversion shared by reader and writers.
 namespace detail {
@@ -135,9 +137,12 @@ void YamlReader::parse(const YAML::Node& node, T& out, const std::string& file,
       out = node.as<T>();
     } catch (const YAML::Exception&) {
       std::string what = "a value";
-      if constexpr (std::same_as<T, bool>) what = "true or false";
-      else if constexpr (std::integral<T>) what = "an integer";
-      else if constexpr (std::floating_point<T>) what = "a number";
+      if constexpr (std::same_as<T, bool>)
+        what = "true or false";
+      else if constexpr (std::integral<T>)
+        what = "an integer";
+      else if constexpr (std::floating_point<T>)
+        what = "a number";
       fail(node, file, path, "expected " + what + ", got '" + node.Scalar() + "'");
     }
     if constexpr (std::floating_point<T>) {

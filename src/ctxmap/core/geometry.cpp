@@ -35,7 +35,9 @@ Iso3 Pose2::to_iso3() const {
   return t;
 }
 
-Pose2 relative(const Pose2& a, const Pose2& b) { return a.inverse() * b; }
+Pose2 relative(const Pose2& a, const Pose2& b) {
+  return a.inverse() * b;
+}
 
 Pose2 interpolate(const Pose2& a, const Pose2& b, double t) {
   return {a.x + t * (b.x - a.x), a.y + t * (b.y - a.y),

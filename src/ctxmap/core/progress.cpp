@@ -7,7 +7,9 @@
 
 namespace ctxmap::core {
 
-bool Progress::stderr_is_tty() { return ::isatty(STDERR_FILENO) == 1; }
+bool Progress::stderr_is_tty() {
+  return ::isatty(STDERR_FILENO) == 1;
+}
 
 Progress::Progress(std::string label, std::size_t total, std::string unit)
     : Progress(std::move(label), total, std::move(unit), std::cerr, stderr_is_tty()) {}

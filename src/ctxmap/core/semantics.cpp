@@ -7,10 +7,14 @@ namespace ctxmap::core {
 
 std::string_view to_string(Movability m) {
   switch (m) {
-    case Movability::kImmovable: return "immovable";
-    case Movability::kMovable: return "movable";
-    case Movability::kMobile: return "mobile";
-    case Movability::kUnknown: break;
+    case Movability::kImmovable:
+      return "immovable";
+    case Movability::kMovable:
+      return "movable";
+    case Movability::kMobile:
+      return "mobile";
+    case Movability::kUnknown:
+      break;
   }
   return "unknown";
 }
@@ -19,8 +23,8 @@ std::optional<Movability> parse_movability(std::string_view text) {
   std::string lower(text);
   std::transform(lower.begin(), lower.end(), lower.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  for (Movability m : {Movability::kUnknown, Movability::kImmovable, Movability::kMovable,
-                       Movability::kMobile})
+  for (Movability m :
+       {Movability::kUnknown, Movability::kImmovable, Movability::kMovable, Movability::kMobile})
     if (lower == to_string(m)) return m;
   return std::nullopt;
 }

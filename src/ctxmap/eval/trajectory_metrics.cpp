@@ -22,7 +22,6 @@ namespace {
 
 constexpr double kDeg = 180.0 / std::numbers::pi;
 
-
 struct MeanStd {
   double mean = 0.0, std = 0.0;
 };
@@ -78,9 +77,8 @@ std::vector<Relation> read_relations(const std::filesystem::path& path, double t
     for (int k = 0; k < 8; ++k) {
       const auto d = io::parse_double(tokens[k]);
       if (!d || !std::isfinite(*d))
-        throw core::Error(
-            "expected a finite number, got " + io::quoted_token(tokens[k]),
-            {file, line_no, names[k]});
+        throw core::Error("expected a finite number, got " + io::quoted_token(tokens[k]),
+                          {file, line_no, names[k]});
       v[k] = *d;
     }
     out.push_back({v[0] - time_offset, v[1] - time_offset, {v[2], v[3], v[7]}});

@@ -14,7 +14,7 @@ namespace ctxmap::fusion {
 inline constexpr const char* kUnlabeled = "unlabeled";
 
 struct SemanticPoint {
-  core::Vec2 p;                        // map frame [m]
+  core::Vec2 p;                         // map frame [m]
   std::string class_name = kUnlabeled;  // as the reasoning stage answered it
   int instance = 0;                     // cluster id; 0: no object
   core::Movability movability = core::Movability::kUnknown;
@@ -26,7 +26,7 @@ struct ObjectLabel {
   std::string class_name = "unknown";
   core::Movability movability = core::Movability::kUnknown;
   std::string explanation;
-  int views = 0;                    // observations in the cluster
+  int views = 0;                     // observations in the cluster
   association::Footprint footprint;  // cells at `resolution`, map frame
 };
 

@@ -18,7 +18,6 @@ namespace ctxmap::io {
 
 namespace {
 
-
 // Keeps a corrupted (possibly binary) token from flooding the terminal.
 
 // The fields of one laser record, consumed front to back, so every error can name the field by

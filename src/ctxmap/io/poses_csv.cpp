@@ -17,8 +17,6 @@ namespace {
 
 const std::vector<std::string> kColumns = {"index", "stamp_ns", "x", "y", "theta"};
 
-
-
 core::Trajectory read_poses_csv(const std::filesystem::path& path) {
   CsvReader csv(path);
   csv.expect_header(kColumns);
@@ -44,11 +42,13 @@ core::Trajectory read_poses_text(const std::string& text, const std::string& fil
     for (int k = 0; k < 4; ++k) {
       const auto d = parse_double(tokens[k]);
       if (!d)
-        throw core::Error("expected a number, got " + quoted_token(tokens[k]), {file, line_no, names[k]});
+        throw core::Error("expected a number, got " + quoted_token(tokens[k]),
+                          {file, line_no, names[k]});
       // A time of 1e12 s would overflow the nanosecond stamp; no real log is that far from epoch.
       if (!std::isfinite(*d) || (k == 0 && std::abs(*d) > 9.2e9))
-        throw core::Error("must be a finite number of plausible size, got " + quoted_token(tokens[k]),
-                          {file, line_no, names[k]});
+        throw core::Error(
+            "must be a finite number of plausible size, got " + quoted_token(tokens[k]),
+            {file, line_no, names[k]});
       v[k] = *d;
     }
     core::StampedPose p;

@@ -9,7 +9,8 @@
 
 namespace ctxmap::io {
 
-void write_poses_csv(const std::filesystem::path& path, const core::Trajectory& trajectory);  // atomic
+void write_poses_csv(const std::filesystem::path& path,
+                     const core::Trajectory& trajectory);  // atomic
 // Chooses the format from the content (a header line starting with "index," means poses.csv).
 core::Trajectory read_trajectory(const std::filesystem::path& path);
 

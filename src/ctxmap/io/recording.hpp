@@ -6,16 +6,16 @@
 //   frames.csv           index,stamp_ns,odom_x,odom_y,odom_theta,image,scan_<laser>...
 //   images/NNNNNN.jpg    RGB images (PNG or JPEG)
 //   scans/<laser>/NNNNNN.scan   ranges, binary (see scan_file.hpp) or .csv
-//   gt/                  optional ground truth (poses.csv, objects.yaml, masks/, beams/<laser>/, scene.yaml)
+//   gt/                  optional ground truth (poses.csv, objects.yaml, masks/, beams/<laser>/,
+//   scene.yaml)
 
 #include <cstdint>
 #include <filesystem>
 #include <memory>
+#include <opencv2/core.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <opencv2/core.hpp>
 
 #include "ctxmap/core/calibration.hpp"
 #include "ctxmap/core/geometry.hpp"
@@ -32,8 +32,8 @@ struct RecordingInfo {
   std::string base_frame = "base_link";
   std::string odom_frame = "odom";
   core::Calibration calibration;
-  double laser_rate_hz = 0.0;   // nominal, informational
-  double camera_rate_hz = 0.0;  // nominal, informational
+  double laser_rate_hz = 0.0;          // nominal, informational
+  double camera_rate_hz = 0.0;         // nominal, informational
   std::string scan_format = "binary";  // binary | csv: how the writer stores scans
   std::string image_format = "jpg";    // jpg | png: how the writer stores images
   int jpeg_quality = 92;
@@ -72,8 +72,8 @@ struct GroundTruth {
 };
 
 // An opened, validated recording. open() checks everything that a stage would otherwise trip over
-// later: the YAML schema, every CSV row, that each referenced file exists, scan beam counts, and image
-// sizes (read from file headers, without decoding).
+// later: the YAML schema, every CSV row, that each referenced file exists, scan beam counts, and
+// image sizes (read from file headers, without decoding).
 class Recording {
  public:
   static Recording open(const std::filesystem::path& dir);
@@ -100,11 +100,11 @@ class Recording {
 struct FrameData {
   std::int64_t stamp_ns = 0;
   core::Pose2 odom;
-  cv::Mat image;                    // BGR 8UC3
+  cv::Mat image;                          // BGR 8UC3
   std::vector<std::vector<float>> scans;  // one per laser, may be empty
   // Ground truth, written when the writer was created with ground truth enabled.
   std::optional<core::Pose2> gt_pose;
-  cv::Mat gt_mask;                                    // 16UC1, same size as image
+  cv::Mat gt_mask;                                   // 16UC1, same size as image
   std::vector<std::vector<std::uint16_t>> gt_beams;  // one per laser, same length as scans
 };
 

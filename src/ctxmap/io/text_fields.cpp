@@ -22,13 +22,15 @@ std::string quoted_token(std::string_view text) {
   std::string out = "'";
   for (std::size_t i = 0; i < text.size() && i < 40; ++i) {
     const auto c = static_cast<unsigned char>(text[i]);
-    out += (c >= 0x20 && c < 0x7f) ? std::string(1, static_cast<char>(c)) : fmt::format("\\x{:02x}", c);
+    out += (c >= 0x20 && c < 0x7f) ? std::string(1, static_cast<char>(c))
+                                   : fmt::format("\\x{:02x}", c);
   }
   return out + (text.size() > 40 ? "...'" : "'");
 }
 
-void for_each_token_line(const std::string& text,
-                         const std::function<void(int, const std::vector<std::string_view>&)>& visit) {
+void for_each_token_line(
+    const std::string& text,
+    const std::function<void(int, const std::vector<std::string_view>&)>& visit) {
   std::size_t start = 0;
   int line_no = 0;
   while (start < text.size()) {
@@ -37,7 +39,8 @@ void for_each_token_line(const std::string& text,
     std::string_view line(text.data() + start, end - start);
     start = end + 1;
     ++line_no;
-    if (const auto hash = line.find('#'); hash != std::string_view::npos) line = line.substr(0, hash);
+    if (const auto hash = line.find('#'); hash != std::string_view::npos)
+      line = line.substr(0, hash);
     const auto tokens = split_whitespace(line);
     if (!tokens.empty()) visit(line_no, tokens);
   }

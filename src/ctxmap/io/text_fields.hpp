@@ -16,7 +16,8 @@ std::vector<std::string_view> split_whitespace(std::string_view line);
 std::string quoted_token(std::string_view text);
 
 // Calls visit(line_number, tokens) for each line with tokens, after stripping '#' comments.
-void for_each_token_line(const std::string& text,
-                         const std::function<void(int, const std::vector<std::string_view>&)>& visit);
+void for_each_token_line(
+    const std::string& text,
+    const std::function<void(int, const std::vector<std::string_view>&)>& visit);
 
 }  // namespace ctxmap::io

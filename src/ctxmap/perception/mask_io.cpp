@@ -148,7 +148,8 @@ FrameMasks frame_masks_from_json(std::string_view text, const std::string& file,
       std::uint64_t total = 0;
       for (std::uint32_t c : rle.counts) total += c;
       if (total != static_cast<std::uint64_t>(f.width) * f.height)
-        fail(file, cpath, "run lengths add up to " + std::to_string(total) + ", not width x height");
+        fail(file, cpath,
+             "run lengths add up to " + std::to_string(total) + ", not width x height");
       f.rles.push_back(std::move(rle));
       f.masks.push_back(std::move(m));
       continue;

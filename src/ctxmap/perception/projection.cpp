@@ -158,8 +158,8 @@ class SurfaceIndex {
   static constexpr int kBins = 2048;
   int bin(core::Vec2 p) const {
     const double a = std::atan2(p.y() - eye_.y(), p.x() - eye_.x());  // [-pi, pi]
-    return std::clamp(static_cast<int>((a + std::numbers::pi) / (2 * std::numbers::pi) * kBins),
-                      0, kBins - 1);
+    return std::clamp(static_cast<int>((a + std::numbers::pi) / (2 * std::numbers::pi) * kBins), 0,
+                      kBins - 1);
   }
   core::Vec2 eye_;
   std::vector<std::vector<std::uint32_t>> bins_;
@@ -175,8 +175,8 @@ void surface_filter(std::vector<ProjectedPoint>& pts, const std::vector<LaserPoi
   std::vector<core::Vec2> laser_origins;
   for (const core::LaserSpec& l : calibration.lasers)
     laser_origins.emplace_back(l.extrinsics.x, l.extrinsics.y);
-  const std::vector<Surface> surfaces = scan_surfaces(
-      all, laser_origins, height, config.surface_gap, config.bridge_width, margin);
+  const std::vector<Surface> surfaces =
+      scan_surfaces(all, laser_origins, height, config.surface_gap, config.bridge_width, margin);
   const core::Vec3 eye = calibration.optical_from_base().inverse().translation();
   if (surfaces.empty()) return;
   const core::Vec2 eye2 = eye.head<2>();

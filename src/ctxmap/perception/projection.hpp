@@ -26,12 +26,12 @@ struct ProjectionConfig {
 // - image neighbourhood (the paper's): among points that land within neighbourhood_px of each
 //   other in the image, points more than depth_margin deeper than the nearest one;
 // - surface: the scan, joined into surfaces between neighbouring beams and extruded from the floor
-//   to occluder_height, is a 2.5D model of what stands in the hall; a point whose camera ray crosses
-//   a surface more than depth_margin before reaching it is hidden. This is exact geometry (lens
-//   distortion and any camera placement included) and covers the vertical parallax the image test
-//   cannot: with the camera above the laser a hidden point appears well above its occluder's laser
-//   points. Objects lower than occluder_height cost the points the camera would see over them;
-//   they are dropped, never wrongly kept.
+//   to occluder_height, is a 2.5D model of what stands in the hall; a point whose camera ray
+//   crosses a surface more than depth_margin before reaching it is hidden. This is exact geometry
+//   (lens distortion and any camera placement included) and covers the vertical parallax the image
+//   test cannot: with the camera above the laser a hidden point appears well above its occluder's
+//   laser points. Objects lower than occluder_height cost the points the camera would see over
+//   them; they are dropped, never wrongly kept.
 template <class V>
 void visit_fields(V& v, ProjectionConfig& c) {
   v.field("min_depth", c.min_depth,
@@ -44,15 +44,17 @@ void visit_fields(V& v, ProjectionConfig& c) {
   v.field("depth_margin", c.depth_margin,
           "[m] overlap filter: a point more than this much deeper than the nearest point in its "
           "neighbourhood is dropped as hidden from the camera");
-  v.field("occluder_height", c.occluder_height,
-          "[m above base_link z = 0, the floor] surface test: the scan's surfaces are taken to stand "
-          "on the floor and rise to this height; a point whose camera ray passes through such a "
-          "surface more than depth_margin before it is dropped; this catches what the image "
-          "neighbourhood misses when the camera sits above the laser (a hidden point shows up "
-          "above its occluder's own laser points); <= 0 disables the test");
-  v.field("surface_gap", c.surface_gap,
-          "[m] surface test: endpoints of neighbouring beams of one laser closer than this belong to "
-          "one surface");
+  v.field(
+      "occluder_height", c.occluder_height,
+      "[m above base_link z = 0, the floor] surface test: the scan's surfaces are taken to stand "
+      "on the floor and rise to this height; a point whose camera ray passes through such a "
+      "surface more than depth_margin before it is dropped; this catches what the image "
+      "neighbourhood misses when the camera sits above the laser (a hidden point shows up "
+      "above its occluder's own laser points); <= 0 disables the test");
+  v.field(
+      "surface_gap", c.surface_gap,
+      "[m] surface test: endpoints of neighbouring beams of one laser closer than this belong to "
+      "one surface");
   v.field("bridge_width", c.bridge_width,
           "[m] surface test: an opening in the scan up to this wide, through which the laser sees "
           "deeper, is taken as spanned by the object around it (a vehicle's body between its "
@@ -62,9 +64,9 @@ void visit_fields(V& v, ProjectionConfig& c) {
 
 struct ProjectedPoint {
   LaserPoint point;
-  core::Vec2 pixel;    // (u, v), as CameraModel::project
-  double depth = 0.0;  // z in the optical frame [m]
-  bool kept = true;    // false: dropped by the overlap filter as hidden from the camera
+  core::Vec2 pixel;               // (u, v), as CameraModel::project
+  double depth = 0.0;             // z in the optical frame [m]
+  bool kept = true;               // false: dropped by the overlap filter as hidden from the camera
   bool behind_neighbour = false;  // the image-neighbourhood test dropped it
   bool behind_surface = false;    // the surface test dropped it
   // For behind_surface: the hiding surface's two scan endpoints, as indices into the returned

@@ -21,10 +21,12 @@ EvalStageSummary run_eval_stage(const io::Recording& rec, const EvalStageConfig&
                                 const fs::path& run) {
   const auto& gt = rec.ground_truth();
   if (!gt || gt->poses.empty())
-    throw core::Error("evaluation needs a recording with ground truth (gt/)", {rec.dir().string(), 0, ""});
+    throw core::Error("evaluation needs a recording with ground truth (gt/)",
+                      {rec.dir().string(), 0, ""});
   if (!fs::exists(run / "semantic_map.csv"))
-    throw core::Error("no semantic map: run `ctxmap run` (or the stages up to fusion) into it first",
-                      {(run / "semantic_map.csv").string(), 0, ""});
+    throw core::Error(
+        "no semantic map: run `ctxmap run` (or the stages up to fusion) into it first",
+        {(run / "semantic_map.csv").string(), 0, ""});
   const auto predicted = fusion::read_semantic_csv(run / "semantic_map.csv");
   std::vector<core::Vec2> points;
   points.reserve(predicted.size());
@@ -65,7 +67,8 @@ EvalStageSummary run_eval_stage(const io::Recording& rec, const EvalStageConfig&
     if (majority.empty()) continue;
     const std::string pred = eval::normalize_class(predicted_class[instance]);
     bool ok = pred == eval::normalize_class(majority);
-    for (const auto& a : aliases[eval::normalize_class(majority)]) ok = ok || pred == eval::normalize_class(a);
+    for (const auto& a : aliases[eval::normalize_class(majority)])
+      ok = ok || pred == eval::normalize_class(a);
     if (!ok) options.wrong_instances.insert(instance);
   }
   for (const auto& c : m.predicted_classes_absent_from_gt) options.absent_from_gt.insert(c);

@@ -6,7 +6,6 @@
 // movability_map_vs_gt.png.
 
 #include <filesystem>
-
 #include <nlohmann/json.hpp>
 
 #include "ctxmap/io/recording.hpp"

@@ -1,11 +1,10 @@
 #include "ctxmap/pipeline/fusion_stage.hpp"
 
-#include <nlohmann/json.hpp>
-
 #include <algorithm>
 #include <chrono>
 #include <iterator>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <unordered_map>
 
@@ -46,11 +45,13 @@ std::unordered_map<int, Answer> read_answers(const fs::path& path) {
       const json r = json::parse(line);
       Answer a;
       a.class_name = r.at("object_class").get<std::string>();
-      a.movability = core::parse_movability(r.at("movability").get<std::string>()).value_or(core::Movability::kUnknown);
+      a.movability = core::parse_movability(r.at("movability").get<std::string>())
+                         .value_or(core::Movability::kUnknown);
       a.explanation = r.value("short_explanation", "");
       out[r.at("cluster").get<int>()] = a;
     } catch (const std::exception& e) {
-      throw core::Error(std::string("malformed reasoning record: ") + e.what(), {path.string(), line_no, ""});
+      throw core::Error(std::string("malformed reasoning record: ") + e.what(),
+                        {path.string(), line_no, ""});
     }
   }
   return out;
@@ -66,7 +67,9 @@ association::Footprint filled(const association::Footprint& cells) {
   const auto hull = fusion::convex_hull(centres);
   if (hull.size() < 3) return cells;
   double x0 = hull[0].x(), x1 = x0, y0 = hull[0].y(), y1 = y0;
-  for (const auto& p : hull) x0 = std::min(x0, p.x()), x1 = std::max(x1, p.x()), y0 = std::min(y0, p.y()), y1 = std::max(y1, p.y());
+  for (const auto& p : hull)
+    x0 = std::min(x0, p.x()), x1 = std::max(x1, p.x()), y0 = std::min(y0, p.y()),
+    y1 = std::max(y1, p.y());
   association::Footprint out = cells;
   for (int x = static_cast<int>(x0); x <= static_cast<int>(x1); ++x)
     for (int y = static_cast<int>(y0); y <= static_cast<int>(y1); ++y) {
@@ -98,14 +101,15 @@ std::vector<fusion::ObjectLabel> merge_alike(std::vector<fusion::ObjectLabel> ob
   for (std::size_t i = 0; i < objects.size(); ++i)
     for (auto key : objects[i].footprint) owners[key].push_back(i);
   auto alike = [&](std::size_t a, std::size_t b) {
-    return objects[a].class_name != "unknown" &&
-           eval::normalize_class(objects[a].class_name) == eval::normalize_class(objects[b].class_name);
+    return objects[a].class_name != "unknown" && eval::normalize_class(objects[a].class_name) ==
+                                                     eval::normalize_class(objects[b].class_name);
   };
   for (std::size_t i = 0; i < objects.size(); ++i)
     for (auto key : objects[i].footprint)
       for (int dx = -reach; dx <= reach; ++dx)
         for (int dy = -reach; dy <= reach; ++dy) {
-          const auto it = owners.find(association::cell_key(association::cell_x(key) + dx, association::cell_y(key) + dy));
+          const auto it = owners.find(
+              association::cell_key(association::cell_x(key) + dx, association::cell_y(key) + dy));
           if (it == owners.end()) continue;
           for (std::size_t j : it->second)
             if (j != i && find(i) != find(j) && alike(i, j)) parent[find(j)] = find(i);
@@ -124,7 +128,8 @@ std::vector<fusion::ObjectLabel> merge_alike(std::vector<fusion::ObjectLabel> ob
   }
   std::vector<fusion::ObjectLabel> out;
   for (auto& [root, o] : merged) out.push_back(std::move(o));
-  std::sort(out.begin(), out.end(), [](const auto& a, const auto& b) { return a.instance < b.instance; });
+  std::sort(out.begin(), out.end(),
+            [](const auto& a, const auto& b) { return a.instance < b.instance; });
   return out;
 }
 
@@ -154,18 +159,21 @@ FuseStageSummary run_fuse_stage(const FusionStageConfig& config, const fs::path&
   objects = merge_alike(std::move(objects), config.merge_alike_cells);
   if (config.fill_hull)
     for (auto& o : objects) o.footprint = filled(o.footprint);
-  std::vector<fusion::SemanticPoint> points = fusion::fuse(gm, objects, resolution, config.tolerance_cells);
+  std::vector<fusion::SemanticPoint> points =
+      fusion::fuse(gm, objects, resolution, config.tolerance_cells);
 
   if (oracle) {
     const auto& gt = oracle->ground_truth();
-    if (!gt || gt->poses.empty()) throw core::Error("oracle fusion needs ground truth", {oracle->dir().string(), 0, ""});
+    if (!gt || gt->poses.empty())
+      throw core::Error("oracle fusion needs ground truth", {oracle->dir().string(), 0, ""});
     const core::Trajectory est = io::read_trajectory(run / "poses.csv");
     const auto labels = eval::ground_truth_labels(gm, *gt, eval::map_from_world(est, gt->poses),
                                                   config.oracle_tolerance_m);
     // Attributes for each true instance: the predicted object holding most of its points.
     std::map<int, std::map<int, int>> votes;
     for (std::size_t i = 0; i < points.size(); ++i)
-      if (!labels[i].void_point && points[i].instance > 0) ++votes[labels[i].instance][points[i].instance];
+      if (!labels[i].void_point && points[i].instance > 0)
+        ++votes[labels[i].instance][points[i].instance];
     std::unordered_map<int, const fusion::ObjectLabel*> object_of;
     for (const auto& o : objects) object_of[o.instance] = &o;
     for (std::size_t i = 0; i < points.size(); ++i) {
@@ -205,7 +213,8 @@ FuseStageSummary run_fuse_stage(const FusionStageConfig& config, const fs::path&
 
   fusion::write_semantic_ply(run / "semantic_map.ply", points, fusion::class_table(points));
   fusion::write_semantic_csv(run / "semantic_map.csv", points);
-  fusion::write_objects_json(run / "objects.json", fusion::summarize_objects(points, objects, resolution));
+  fusion::write_objects_json(run / "objects.json",
+                             fusion::summarize_objects(points, objects, resolution));
   const io::MapServerMap grid = io::read_map_server(run / "map.yaml");
   viz::write_png(run / "semantic_map.png", viz::render_semantic_map(grid, points, {}));
   viz::write_png(run / "movability_map.png", viz::render_movability_map(grid, points, {}));

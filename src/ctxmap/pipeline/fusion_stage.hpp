@@ -30,8 +30,9 @@ void visit_fields(V& v, FusionStageConfig& c) {
   v.field("fill_hull", c.fill_hull,
           "a cluster covers the convex hull of its footprint, not only the cells its observations "
           "hit (the GM holds what every scan hit; keyframes saw a part)");
-  v.field("oracle_tolerance_m", c.oracle_tolerance_m,
-          "oracle fusion: how far outside a ground-truth footprint a point still belongs to it [m]");
+  v.field(
+      "oracle_tolerance_m", c.oracle_tolerance_m,
+      "oracle fusion: how far outside a ground-truth footprint a point still belongs to it [m]");
 }
 
 struct FuseStageSummary {
@@ -48,6 +49,7 @@ struct FuseStageSummary {
 // With `truth_attributes` as well (every module an oracle), each true instance takes its true
 // class and movability, also where no cluster covers it.
 FuseStageSummary run_fuse_stage(const FusionStageConfig& config, const std::filesystem::path& run,
-                                const io::Recording* oracle = nullptr, bool truth_attributes = false);
+                                const io::Recording* oracle = nullptr,
+                                bool truth_attributes = false);
 
 }  // namespace ctxmap::pipeline

@@ -1,13 +1,13 @@
 #include "ctxmap/pipeline/perception_stage.hpp"
 
 #include <fmt/format.h>
-#include <nlohmann/json.hpp>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <map>
+#include <nlohmann/json.hpp>
 
 #include "ctxmap/association/footprint.hpp"
 #include "ctxmap/association/stray_points.hpp"
@@ -31,7 +31,9 @@ using nlohmann::json;
 
 namespace {
 
-std::string stem(int index) { return fmt::format("{:06d}", index); }
+std::string stem(int index) {
+  return fmt::format("{:06d}", index);
+}
 
 int majority(const std::map<int, int>& votes) {
   int best = -1, count = 0;
@@ -70,7 +72,8 @@ std::vector<MapPoint> labelled_map_points(const io::Recording& rec, const core::
   const auto& gt = rec.ground_truth();
   if (gt && gt->poses.size() == poses.size() && !poses.empty()) {
     const auto labels = eval::ground_truth_labels(xy, *gt, eval::map_from_world(poses, gt->poses));
-    for (std::size_t i = 0; i < out.size(); ++i) out[i].gt_instance = labels[i].void_point ? 0 : labels[i].instance;
+    for (std::size_t i = 0; i < out.size(); ++i)
+      out[i].gt_instance = labels[i].void_point ? 0 : labels[i].instance;
   }
   return out;
 }
@@ -103,12 +106,14 @@ void write_observations(const fs::path& path, const std::vector<association::Obs
   for (const auto& o : obs) {
     json pts = json::array();
     for (const auto& p : o.points) pts.push_back({p.x(), p.y()});
-    json entry = {{"id", o.id}, {"frame", o.frame}, {"mask", o.mask}, {"gt_instance", o.gt_instance}};
+    json entry = {
+        {"id", o.id}, {"frame", o.frame}, {"mask", o.mask}, {"gt_instance", o.gt_instance}};
     if (o.viewpoint.allFinite()) entry["viewpoint"] = {o.viewpoint.x(), o.viewpoint.y()};
     entry["points"] = std::move(pts);
     list.push_back(std::move(entry));
   }
-  const json doc = {{"format", "ctxmap-observations"}, {"format_version", 2}, {"observations", list}};
+  const json doc = {
+      {"format", "ctxmap-observations"}, {"format_version", 2}, {"observations", list}};
   io::write_file_atomic(path, doc.dump() + "\n");
 }
 
@@ -121,8 +126,10 @@ std::vector<association::Observation> read_observations(const fs::path& path) {
   }
   // Version 1 had no viewpoints: its observations get regions equal to their footprints.
   const int version = doc.is_object() ? doc.value("format_version", 0) : 0;
-  if (!doc.is_object() || doc.value("format", "") != "ctxmap-observations" || version < 1 || version > 2)
-    throw core::Error("not a ctxmap-observations file of format_version 1 or 2", {path.string(), 0, "format"});
+  if (!doc.is_object() || doc.value("format", "") != "ctxmap-observations" || version < 1 ||
+      version > 2)
+    throw core::Error("not a ctxmap-observations file of format_version 1 or 2",
+                      {path.string(), 0, "format"});
   std::vector<association::Observation> out;
   try {
     for (const auto& o : doc.at("observations")) {
@@ -132,8 +139,10 @@ std::vector<association::Observation> read_observations(const fs::path& path) {
       ob.mask = o.at("mask").get<int>();
       ob.gt_instance = o.at("gt_instance").get<int>();
       if (o.contains("viewpoint"))
-        ob.viewpoint = core::Vec2(o.at("viewpoint").at(0).get<double>(), o.at("viewpoint").at(1).get<double>());
-      for (const auto& p : o.at("points")) ob.points.emplace_back(p.at(0).get<double>(), p.at(1).get<double>());
+        ob.viewpoint = core::Vec2(o.at("viewpoint").at(0).get<double>(),
+                                  o.at("viewpoint").at(1).get<double>());
+      for (const auto& p : o.at("points"))
+        ob.points.emplace_back(p.at(0).get<double>(), p.at(1).get<double>());
       out.push_back(std::move(ob));
     }
   } catch (const json::exception& e) {
@@ -148,7 +157,8 @@ SegmentStageSummary run_segment_stage(const io::Recording& rec, const core::Traj
   const auto start = std::chrono::steady_clock::now();
   if (poses.size() != rec.frames().size())
     throw core::Error(fmt::format("{} poses for {} frames", poses.size(), rec.frames().size()));
-  const std::vector<std::size_t> keyframes = perception::select_keyframes(rec, poses, config.keyframes);
+  const std::vector<std::size_t> keyframes =
+      perception::select_keyframes(rec, poses, config.keyframes);
   const auto segmenter = perception::make_segmenter(config.segmentation);
   const bool has_gt_masks = rec.ground_truth() && rec.ground_truth()->has_masks;
   const core::Calibration& calib = rec.calibration();
@@ -165,22 +175,25 @@ SegmentStageSummary run_segment_stage(const io::Recording& rec, const core::Traj
     // Recording::open checks image headers; this guards the pixel lookups below against a file
     // changed since.
     if (image.cols != calib.camera.width || image.rows != calib.camera.height)
-      throw core::Error(fmt::format("frame {}: the image is {}x{}, the camera calibration says {}x{}",
-                                    rec.frames()[f].index, image.cols, image.rows,
-                                    calib.camera.width, calib.camera.height));
+      throw core::Error(fmt::format(
+          "frame {}: the image is {}x{}, the camera calibration says {}x{}", rec.frames()[f].index,
+          image.cols, image.rows, calib.camera.width, calib.camera.height));
     perception::FrameMasks masks;
     const cv::Mat gt = has_gt_masks ? rec.load_gt_mask(f) : cv::Mat();
     masks.frame = rec.frames()[f].index;
     masks.width = image.cols;
     masks.height = image.rows;
     masks.masks = segmenter->segment(image, gt);
-    if (!gt.empty()) r.quality = perception::evaluate_mask_quality(masks.masks, gt, config.segmentation.min_area);
+    if (!gt.empty())
+      r.quality = perception::evaluate_mask_quality(masks.masks, gt, config.segmentation.min_area);
 
     const core::Pose2& pose = poses[f].pose;
     std::vector<perception::LaserPoint> points = perception::laser_points(rec, f);
-    if (config.map_points) append_map_points(map_points, pose, calib, config.map_points_range, points);
+    if (config.map_points)
+      append_map_points(map_points, pose, calib, config.map_points_range, points);
     auto projected = perception::project_points(points, calib, config.projection);
-    if (config.see_over_occluders) perception::see_over_occluders(projected, masks.masks, config.projection.depth_margin);
+    if (config.see_over_occluders)
+      perception::see_over_occluders(projected, masks.masks, config.projection.depth_margin);
     if (!gt.empty()) {
       // The correspondence figures are about the scan: map points carry no beam labels.
       std::vector<perception::ProjectedPoint> scan;
@@ -191,14 +204,16 @@ SegmentStageSummary run_segment_stage(const io::Recording& rec, const core::Traj
     }
     // Each kept point joins the masks holding its pixel; a mask's points, in the map frame through
     // the frame's pose, are its observation.
-    const core::Vec2 viewpoint = pose.apply(core::Vec2(calib.base_to_camera.x, calib.base_to_camera.y));
+    const core::Vec2 viewpoint =
+        pose.apply(core::Vec2(calib.base_to_camera.x, calib.base_to_camera.y));
     std::vector<association::Observation> obs(masks.masks.size());
     std::vector<std::map<int, int>> votes(obs.size());
     std::string csv = "laser,beam,u,v,depth,kept,mask\n";
     for (const auto& p : projected) {
       if (p.point.laser < 0 && !p.kept) continue;  // a map point the camera does not see
       // The pixel holding (u, v) as CameraModel::contains rounds it (lround would take -0.5 to -1).
-      const int u = static_cast<int>(std::floor(p.pixel.x() + 0.5)), v = static_cast<int>(std::floor(p.pixel.y() + 0.5));
+      const int u = static_cast<int>(std::floor(p.pixel.x() + 0.5)),
+                v = static_cast<int>(std::floor(p.pixel.y() + 0.5));
       int first_mask = -1;
       if (p.kept) {
         for (std::size_t m = 0; m < obs.size(); ++m) {
@@ -206,13 +221,14 @@ SegmentStageSummary run_segment_stage(const io::Recording& rec, const core::Traj
           if (bm.cols != image.cols || bm.rows != image.rows || bm.at<std::uint8_t>(v, u) == 0)
             continue;
           if (first_mask < 0) first_mask = static_cast<int>(m);
-          obs[m].points.push_back(p.point.laser < 0 ? map_points[static_cast<std::size_t>(p.point.beam)].p
-                                                    : pose.apply(core::Vec2(p.point.p_base.x(), p.point.p_base.y())));
+          obs[m].points.push_back(
+              p.point.laser < 0 ? map_points[static_cast<std::size_t>(p.point.beam)].p
+                                : pose.apply(core::Vec2(p.point.p_base.x(), p.point.p_base.y())));
           if (p.point.gt_instance >= 0) ++votes[m][p.point.gt_instance];
         }
       }
-      csv += fmt::format("{},{},{:.2f},{:.2f},{:.3f},{},{}\n", p.point.laser, p.point.beam, p.pixel.x(),
-                         p.pixel.y(), p.depth, p.kept ? 1 : 0, first_mask);
+      csv += fmt::format("{},{},{:.2f},{:.2f},{:.3f},{},{}\n", p.point.laser, p.point.beam,
+                         p.pixel.x(), p.pixel.y(), p.depth, p.kept ? 1 : 0, first_mask);
     }
     for (std::size_t m = 0; m < obs.size(); ++m) {
       if (obs[m].points.empty()) continue;
@@ -242,7 +258,8 @@ SegmentStageSummary run_segment_stage(const io::Recording& rec, const core::Traj
     KeyframeResult& r = results[k];
     kf_poses.push_back(poses[keyframes[k]]);
     io::write_file_atomic(run / "masks" / (stem(r.frame) + ".json"), r.masks_json);
-    io::write_file_atomic(run / "correspondences" / (stem(r.frame) + ".csv"), r.correspondences_csv);
+    io::write_file_atomic(run / "correspondences" / (stem(r.frame) + ".csv"),
+                          r.correspondences_csv);
     s.masks += r.mask_count;
     for (auto& o : r.observations) {
       o.id = static_cast<int>(observations.size());
@@ -256,8 +273,11 @@ SegmentStageSummary run_segment_stage(const io::Recording& rec, const core::Traj
   write_observations(run / "observations.json", observations);
   s.keyframes = static_cast<int>(keyframes.size());
   s.observations = static_cast<int>(observations.size());
-  json metrics = {{"format", "ctxmap-perception-metrics"}, {"format_version", 1},
-                  {"keyframes", s.keyframes}, {"masks", s.masks}, {"observations", s.observations},
+  json metrics = {{"format", "ctxmap-perception-metrics"},
+                  {"format_version", 1},
+                  {"keyframes", s.keyframes},
+                  {"masks", s.masks},
+                  {"observations", s.observations},
                   {"segmenter", config.segmentation.backend}};
   if (!qualities.empty()) {
     s.mask_quality = perception::aggregate(qualities).mean_best_iou;
@@ -298,8 +318,10 @@ std::vector<association::Cluster> read_clusters(const fs::path& path, double* re
   } catch (const json::exception& e) {
     throw core::Error(std::string("not valid JSON: ") + e.what(), {path.string(), 0, ""});
   }
-  if (!doc.is_object() || doc.value("format", "") != "ctxmap-clusters" || doc.value("format_version", 0) != 1)
-    throw core::Error("not a ctxmap-clusters file of format_version 1", {path.string(), 0, "format"});
+  if (!doc.is_object() || doc.value("format", "") != "ctxmap-clusters" ||
+      doc.value("format_version", 0) != 1)
+    throw core::Error("not a ctxmap-clusters file of format_version 1",
+                      {path.string(), 0, "format"});
   std::vector<association::Cluster> out;
   try {
     if (resolution) *resolution = doc.value("resolution", 0.05);
@@ -307,10 +329,12 @@ std::vector<association::Cluster> read_clusters(const fs::path& path, double* re
       association::Cluster cl;
       cl.id = c.at("id").get<int>();
       cl.gt_instance = c.value("gt_instance", -1);
-      for (const auto& m : c.at("members")) cl.observations.push_back(m.at("observation").get<int>());
+      for (const auto& m : c.at("members"))
+        cl.observations.push_back(m.at("observation").get<int>());
       if (c.contains("footprint"))
         for (const auto& cell : c.at("footprint"))
-          cl.footprint.push_back(association::cell_key(cell.at(0).get<int>(), cell.at(1).get<int>()));
+          cl.footprint.push_back(
+              association::cell_key(cell.at(0).get<int>(), cell.at(1).get<int>()));
       std::sort(cl.footprint.begin(), cl.footprint.end());
       out.push_back(std::move(cl));
     }
@@ -326,7 +350,8 @@ ClusterStageSummary run_cluster_stage(const AssociationConfig& config, const fs:
   std::vector<association::Observation> observations = read_observations(run / "observations.json");
   // The SLAM stage's occupancy grid, for free-space merging; without it that step is skipped.
   std::optional<association::FreeSpaceGrid> free_space;
-  if (fs::exists(run / "map.yaml")) free_space = free_space_of(io::read_map_server(run / "map.yaml"));
+  if (fs::exists(run / "map.yaml"))
+    free_space = free_space_of(io::read_map_server(run / "map.yaml"));
   // The oracle groups by ground truth but needs footprints like any other clustering, from points
   // cleaned of strays the same way, so the row measures the grouping alone.
   if (config.backend == "oracle")
@@ -341,7 +366,7 @@ ClusterStageSummary run_cluster_stage(const AssociationConfig& config, const fs:
       config.backend == "oracle"
           ? association::oracle_clusters(observations, config.clustering.min_points)
           : association::cluster_observations(observations, config.clustering,
-                                               free_space ? &*free_space : nullptr);
+                                              free_space ? &*free_space : nullptr);
   json list = json::array();
   for (const auto& c : clusters) {
     json members = json::array();
@@ -354,15 +379,23 @@ ClusterStageSummary run_cluster_stage(const AssociationConfig& config, const fs:
     }
     const core::Vec2 centroid = n ? core::Vec2(sum / double(n)) : core::Vec2::Zero();
     json cells = json::array();
-    for (std::int64_t key : c.footprint) cells.push_back({association::cell_x(key), association::cell_y(key)});
-    list.push_back({{"id", c.id}, {"members", members}, {"footprint_cells", c.footprint.size()},
-                    {"centroid", {centroid.x(), centroid.y()}}, {"gt_instance", c.gt_instance},
+    for (std::int64_t key : c.footprint)
+      cells.push_back({association::cell_x(key), association::cell_y(key)});
+    list.push_back({{"id", c.id},
+                    {"members", members},
+                    {"footprint_cells", c.footprint.size()},
+                    {"centroid", {centroid.x(), centroid.y()}},
+                    {"gt_instance", c.gt_instance},
                     {"footprint", cells}});
   }
-  // footprint: cells (floor(x / resolution), floor(y / resolution)) of the members' points, map frame.
-  const json doc = {{"format", "ctxmap-clusters"}, {"format_version", 1}, {"backend", config.backend},
+  // footprint: cells (floor(x / resolution), floor(y / resolution)) of the members' points, map
+  // frame.
+  const json doc = {{"format", "ctxmap-clusters"},
+                    {"format_version", 1},
+                    {"backend", config.backend},
                     {"iou_threshold", config.clustering.iou_threshold},
-                    {"resolution", config.clustering.resolution}, {"clusters", list}};
+                    {"resolution", config.clustering.resolution},
+                    {"clusters", list}};
   io::write_file_atomic(run / "clusters.json", doc.dump(2) + "\n");
   ClusterStageSummary s;
   s.observations = static_cast<int>(observations.size());
@@ -372,9 +405,14 @@ ClusterStageSummary run_cluster_stage(const AssociationConfig& config, const fs:
   if (labelled) {
     s.metrics = association::cluster_metrics(clusters, observations);
     const auto& m = *s.metrics;
-    const json mj = {{"format", "ctxmap-cluster-metrics"}, {"format_version", 1}, {"backend", config.backend},
-                     {"purity", m.purity}, {"completeness", m.completeness}, {"clusters", m.clusters},
-                     {"true_instances", m.true_instances}, {"instances_recovered", m.instances_recovered},
+    const json mj = {{"format", "ctxmap-cluster-metrics"},
+                     {"format_version", 1},
+                     {"backend", config.backend},
+                     {"purity", m.purity},
+                     {"completeness", m.completeness},
+                     {"clusters", m.clusters},
+                     {"true_instances", m.true_instances},
+                     {"instances_recovered", m.instances_recovered},
                      {"instances_exactly_one_cluster", m.instances_exactly_one_cluster},
                      {"instances_seen_twice", m.instances_seen_twice}};
     io::write_file_atomic(run / "cluster_metrics.json", mj.dump(2) + "\n");

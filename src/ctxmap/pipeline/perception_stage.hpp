@@ -16,8 +16,8 @@
 #include <string>
 #include <vector>
 
-#include "ctxmap/association/clustering.hpp"
 #include "ctxmap/association/cluster_metrics.hpp"
+#include "ctxmap/association/clustering.hpp"
 #include "ctxmap/association/observation.hpp"
 #include "ctxmap/core/trajectory.hpp"
 #include "ctxmap/io/recording.hpp"
@@ -46,9 +46,10 @@ void visit_fields(V& v, PerceptionConfig& c) {
           "keyframe besides the keyframe's own scan: the laser sees an object's sides and back "
           "while the forward camera looks elsewhere, and the map remembers them, so the image can "
           "label what its own scan missed; map points go through the same overlap filter");
-  v.field("map_points_range", c.map_points_range,
-          "[m] map points farther than this from the camera are not projected (masks of far objects "
-          "are too coarse to label single points)");
+  v.field(
+      "map_points_range", c.map_points_range,
+      "[m] map points farther than this from the camera are not projected (masks of far objects "
+      "are too coarse to label single points)");
   v.field("see_over_occluders", c.see_over_occluders,
           "a point the surface test hides is kept when its pixel lies in a mask that neither end "
           "of the hiding surface lies in and its depth lies within depth_margin of what that mask "
@@ -87,9 +88,11 @@ struct ClusterStageSummary {
 
 // poses: one per recording frame (row order), map frame.
 SegmentStageSummary run_segment_stage(const io::Recording& recording, const core::Trajectory& poses,
-                                      const PerceptionConfig& config, const std::filesystem::path& run);
+                                      const PerceptionConfig& config,
+                                      const std::filesystem::path& run);
 // Reads run/observations.json, writes run/clusters.json (and metrics when labels are known).
-ClusterStageSummary run_cluster_stage(const AssociationConfig& config, const std::filesystem::path& run);
+ClusterStageSummary run_cluster_stage(const AssociationConfig& config,
+                                      const std::filesystem::path& run);
 
 void write_observations(const std::filesystem::path& path,
                         const std::vector<association::Observation>& observations);

@@ -1,12 +1,12 @@
 #include "ctxmap/pipeline/reasoning_stage.hpp"
 
 #include <fmt/format.h>
-#include <nlohmann/json.hpp>
 
 #include <atomic>
 #include <chrono>
 #include <map>
 #include <mutex>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <thread>
 #include <unordered_map>
@@ -29,7 +29,9 @@ using nlohmann::json;
 
 namespace {
 
-std::string stem(int index) { return fmt::format("{:06d}", index); }
+std::string stem(int index) {
+  return fmt::format("{:06d}", index);
+}
 
 // Keyframe masks without their bitmaps (view selection and the cache key need boxes, areas and
 // RLEs only: a cache hit then decodes and renders nothing), read once each and shared by the
@@ -115,7 +117,8 @@ ObjectRecord oracle_answer(const io::Recording& rec, const association::Cluster&
 
 json to_json(const ObjectRecord& r, const ReasoningConfig& config, const std::string& prompt_sha) {
   json views = json::array();
-  for (const auto& v : r.views) views.push_back({{"observation", v.observation}, {"frame", v.frame}, {"mask", v.mask}});
+  for (const auto& v : r.views)
+    views.push_back({{"observation", v.observation}, {"frame", v.frame}, {"mask", v.mask}});
   json props = json::object();
   for (const auto& [k, v] : r.answer.properties) props[k] = v;
   return {{"cluster", r.cluster},
@@ -148,10 +151,12 @@ ReasonStageSummary run_reason_stage(const io::Recording& rec, const ReasoningCon
   if (!fs::exists(run / "clusters.json"))
     throw core::Error("no clusters: run `ctxmap segment` and `ctxmap cluster` into it first",
                       {(run / "clusters.json").string(), 0, ""});
-  const std::vector<association::Observation> observations = read_observations(run / "observations.json");
+  const std::vector<association::Observation> observations =
+      read_observations(run / "observations.json");
   const std::vector<association::Cluster> clusters = read_clusters(run / "clusters.json");
   const fs::path prompts = prompts_dir_of(config);
-  const reasoning::Ontology ontology = reasoning::load_ontology((prompts / "ontology.yaml").string());
+  const reasoning::Ontology ontology =
+      reasoning::load_ontology((prompts / "ontology.yaml").string());
   const std::string prompt_template =
       reasoning::load_prompt_template((prompts / (config.prompt + "_json.txt")).string());
   const bool oracle = config.backend.backend == "oracle";
@@ -235,7 +240,8 @@ ReasonStageSummary run_reason_stage(const io::Recording& rec, const ReasoningCon
       const auto& v = candidates[i];
       const auto row = row_of_frame.find(v.frame);
       if (row == row_of_frame.end() || rec.frames()[row->second].image.empty())
-        throw core::Error(fmt::format("cluster {}: frame {} has no image in the recording", c.id, v.frame));
+        throw core::Error(
+            fmt::format("cluster {}: frame {} has no image in the recording", c.id, v.frame));
       auto frame = masks.get(v.frame);
       const auto m = static_cast<std::size_t>(v.mask);
       addresses += view_address(rec.dir() / rec.frames()[row->second].image, frame->masks[m],
@@ -243,11 +249,13 @@ ReasonStageSummary run_reason_stage(const io::Recording& rec, const ReasoningCon
       selected.push_back({row->second, std::move(frame), v.mask});
       r.views.push_back({v.observation, v.frame, v.mask});
     }
-    request.prompt = reasoning::render_prompt(prompt_template, ontology, static_cast<int>(selected.size()));
+    request.prompt =
+        reasoning::render_prompt(prompt_template, ontology, static_cast<int>(selected.size()));
     if (config.backend.structured_output) request.schema = reasoning::answer_schema(ontology);
     reasoning::VlmRequest identity = request;
     identity.jpeg_images = {addresses};
-    const std::string key = reasoning::cache_key(config.backend.backend, config.backend.base_url, identity);
+    const std::string key =
+        reasoning::cache_key(config.backend.backend, config.backend.base_url, identity);
     if (const auto hit = cache.get(key)) {
       r.cache_hit = true;
       r.raw_text = hit->reply.text;
@@ -263,8 +271,8 @@ ReasonStageSummary run_reason_stage(const io::Recording& rec, const ReasoningCon
             reasoning::render_composite(rec.load_image(v.row), bitmap, m.box, config.composite),
             config.composite.jpeg_quality));
       }
-      const reasoning::QueryOutcome q =
-          reasoning::query_with_retries(*backend, request, config.retry, 0x9e3779b97f4a7c15ull ^ c.id);
+      const reasoning::QueryOutcome q = reasoning::query_with_retries(
+          *backend, request, config.retry, 0x9e3779b97f4a7c15ull ^ c.id);
       requests += q.attempts;
       r.attempts = q.attempts;
       r.latency_s = q.latency_s;
@@ -285,7 +293,8 @@ ReasonStageSummary run_reason_stage(const io::Recording& rec, const ReasoningCon
   };
 
   // Requests wait on the network, not the CPU: one thread per request in flight.
-  const int threads = std::min<int>(config.max_in_flight, std::max<std::size_t>(clusters.size(), 1));
+  const int threads =
+      std::min<int>(config.max_in_flight, std::max<std::size_t>(clusters.size(), 1));
   std::vector<std::thread> pool;
   for (int t = 0; t < threads; ++t)
     pool.emplace_back([&] {
@@ -299,7 +308,8 @@ ReasonStageSummary run_reason_stage(const io::Recording& rec, const ReasoningCon
         } catch (const std::exception& e) {
           // Anything else (OpenCV on a damaged image, allocation) must not escape a thread.
           std::lock_guard lock(error_mutex);
-          if (!first_error) first_error = core::Error(fmt::format("cluster {}: {}", clusters[k].id, e.what()));
+          if (!first_error)
+            first_error = core::Error(fmt::format("cluster {}: {}", clusters[k].id, e.what()));
           next = clusters.size();
         }
         progress.tick();
@@ -324,13 +334,20 @@ ReasonStageSummary run_reason_stage(const io::Recording& rec, const ReasoningCon
   s.requests = requests;
   io::write_file_atomic(run / "reasoning.jsonl", lines);
   s.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  const json summary = {{"format", "ctxmap-reasoning-summary"}, {"format_version", 1},
-                        {"backend", config.backend.backend}, {"model", config.backend.model},
-                        {"prompt", config.prompt},       {"views", config.views.views},
-                        {"objects", s.objects},          {"answered", s.answered},
-                        {"unknown", s.unknown},          {"failed", s.failed},
-                        {"cache_hits", s.cache_hits},    {"requests", s.requests},
-                        {"tokens_in", s.tokens_in},      {"tokens_out", s.tokens_out},
+  const json summary = {{"format", "ctxmap-reasoning-summary"},
+                        {"format_version", 1},
+                        {"backend", config.backend.backend},
+                        {"model", config.backend.model},
+                        {"prompt", config.prompt},
+                        {"views", config.views.views},
+                        {"objects", s.objects},
+                        {"answered", s.answered},
+                        {"unknown", s.unknown},
+                        {"failed", s.failed},
+                        {"cache_hits", s.cache_hits},
+                        {"requests", s.requests},
+                        {"tokens_in", s.tokens_in},
+                        {"tokens_out", s.tokens_out},
                         {"wall_s", s.wall_s}};
   io::write_file_atomic(run / "reasoning_summary.json", summary.dump(2) + "\n");
   return s;

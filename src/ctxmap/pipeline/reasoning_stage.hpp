@@ -25,7 +25,8 @@ namespace ctxmap::pipeline {
 struct ReasoningConfig {
   reasoning::BackendConfig backend;
   std::string prompt = "direct";
-  std::string prompts_dir;  // empty: the prompts/ directory of the source tree ctxmap was built from
+  std::string
+      prompts_dir;  // empty: the prompts/ directory of the source tree ctxmap was built from
   int max_in_flight = 4;
   std::string cache_dir;  // empty: <run>/cache/vlm; "none": no cache
   reasoning::RetryConfig retry;

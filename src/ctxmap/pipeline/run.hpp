@@ -13,10 +13,9 @@
 // reason, fuse, eval (eval only with ground truth).
 
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "ctxmap/pipeline/config.hpp"
 
@@ -30,7 +29,7 @@ struct StageReport {
 };
 
 struct RunOptions {
-  bool oracle_poses = false;  // ground-truth poses instead of SLAM (a study row)
+  bool oracle_poses = false;   // ground-truth poses instead of SLAM (a study row)
   bool oracle_fusion = false;  // ground-truth instance assignment of map points (a study row)
   bool quiet = false;          // no per-stage lines on stdout
 };

@@ -1,9 +1,8 @@
 #include "ctxmap/pipeline/slam_stage.hpp"
 
-#include <nlohmann/json.hpp>
-
 #include <chrono>
 #include <map>
+#include <nlohmann/json.hpp>
 
 #include "ctxmap/core/error.hpp"
 #include "ctxmap/eval/trajectory_metrics.hpp"
@@ -59,11 +58,13 @@ SlamStageSummary run_slam_stage(const std::vector<slam::LaserFrame>& frames,
       break;
     }
     case PoseSource::kFile:
-      poses = poses_for_frames(frames, io::read_trajectory(options.poses_file), options.poses_file.string());
+      poses = poses_for_frames(frames, io::read_trajectory(options.poses_file),
+                               options.poses_file.string());
       summary.source = "file:" + options.poses_file.string();
       break;
     case PoseSource::kOracle:
-      if (!options.ground_truth) throw core::Error("the oracle needs a recording with gt/poses.csv");
+      if (!options.ground_truth)
+        throw core::Error("the oracle needs a recording with gt/poses.csv");
       poses = poses_for_frames(frames, *options.ground_truth, "gt/poses.csv");
       summary.source = "oracle";
       break;
@@ -96,7 +97,8 @@ SlamStageSummary run_slam_stage(const std::vector<slam::LaserFrame>& frames,
     fig.second_label = "odometry";
   }
   viz::write_png(out / "map.png", viz::render_map_figure(grid, poses, fig, &second));
-  summary.map_wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - map_start).count();
+  summary.map_wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - map_start).count();
 
   nlohmann::json j = {{"format", "ctxmap-slam-summary"},
                       {"format_version", 1},

@@ -24,8 +24,8 @@ enum class PoseSource { kSlam, kFile, kOracle };
 
 struct SlamStageOptions {
   PoseSource source = PoseSource::kSlam;
-  std::filesystem::path poses_file;               // kFile
-  std::optional<core::Trajectory> ground_truth;   // the oracle's poses, and drawn for comparison
+  std::filesystem::path poses_file;              // kFile
+  std::optional<core::Trajectory> ground_truth;  // the oracle's poses, and drawn for comparison
   slam::SlamConfig slam;
   slam::OccupancyGridConfig grid;
 };

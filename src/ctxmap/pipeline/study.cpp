@@ -21,8 +21,8 @@ StudyRow run_row(const std::string& name, const fs::path& recording, const fs::p
   const auto reports = run_pipeline(recording, dir, config, o);
   for (const auto& r : reports) {
     if (r.name != "eval") continue;
-    return {name, 100.0 * r.summary.at("miou").get<double>(), 100.0 * r.summary.at("macc").get<double>(),
-            100.0 * r.summary.at("pq").get<double>()};
+    return {name, 100.0 * r.summary.at("miou").get<double>(),
+            100.0 * r.summary.at("macc").get<double>(), 100.0 * r.summary.at("pq").get<double>()};
   }
   throw core::Error("study needs a recording with ground truth (no eval stage ran)",
                     {recording.string(), 0, ""});
@@ -37,14 +37,16 @@ std::string cell(double v, double base, bool first) {
 std::string table(const std::vector<StudyRow>& rows, const std::string& head) {
   std::string md = "| " + head + " | mIoU | mAcc | PQ |\n|---|---|---|---|\n";
   for (std::size_t i = 0; i < rows.size(); ++i)
-    md += fmt::format("| {} | {} | {} | {} |\n", rows[i].name, cell(rows[i].miou, rows[0].miou, i == 0),
-                      cell(rows[i].macc, rows[0].macc, i == 0), cell(rows[i].pq, rows[0].pq, i == 0));
+    md += fmt::format(
+        "| {} | {} | {} | {} |\n", rows[i].name, cell(rows[i].miou, rows[0].miou, i == 0),
+        cell(rows[i].macc, rows[0].macc, i == 0), cell(rows[i].pq, rows[0].pq, i == 0));
   return md;
 }
 
 std::string csv(const std::vector<StudyRow>& rows) {
   std::string s = "row,miou,macc,pq\n";
-  for (const auto& r : rows) s += fmt::format("\"{}\",{:.4f},{:.4f},{:.4f}\n", r.name, r.miou, r.macc, r.pq);
+  for (const auto& r : rows)
+    s += fmt::format("\"{}\",{:.4f},{:.4f},{:.4f}\n", r.name, r.miou, r.macc, r.pq);
   return s;
 }
 
@@ -68,10 +70,14 @@ StudyResult run_study(const fs::path& recording, const fs::path& out, const Pipe
   add("single-view", "single_view", [](PipelineConfig& c) { c.reasoning.views.views = "single"; });
   add("oracle segmentation", "oracle_segmentation",
       [](PipelineConfig& c) { c.perception.segmentation.backend = "oracle"; });
-  add("oracle clustering", "oracle_clustering", [](PipelineConfig& c) { c.association.backend = "oracle"; });
-  add("oracle VLM", "oracle_vlm", [](PipelineConfig& c) { c.reasoning.backend.backend = "oracle"; });
-  add("oracle fusion", "oracle_fusion", [](PipelineConfig&) {}, RunOptions{.oracle_fusion = true});
-  add("all oracles", "all_oracles",
+  add("oracle clustering", "oracle_clustering",
+      [](PipelineConfig& c) { c.association.backend = "oracle"; });
+  add("oracle VLM", "oracle_vlm",
+      [](PipelineConfig& c) { c.reasoning.backend.backend = "oracle"; });
+  add(
+      "oracle fusion", "oracle_fusion", [](PipelineConfig&) {}, RunOptions{.oracle_fusion = true});
+  add(
+      "all oracles", "all_oracles",
       [](PipelineConfig& c) {
         c.perception.segmentation.backend = "oracle";
         c.association.backend = "oracle";
@@ -90,11 +96,14 @@ StudyResult run_study(const fs::path& recording, const fs::path& out, const Pipe
                                    out / fmt::format("vlm_{}_{}", backend, prompt), c, {}));
     }
 
-  std::string md = "# Study\n\nRecording: `" + recording.string() +
-                   "`. Values in percent; (+)/(-): more than 2 points above/below the first row.\n\n"
-                   "## Component analysis (paper's Table II)\n\n" +
-                   table(result.component, "configuration");
-  if (!result.vlm.empty()) md += "\n## VLM backends and prompts (paper's Table I)\n\n" + table(result.vlm, "backend / prompt");
+  std::string md =
+      "# Study\n\nRecording: `" + recording.string() +
+      "`. Values in percent; (+)/(-): more than 2 points above/below the first row.\n\n"
+      "## Component analysis (paper's Table II)\n\n" +
+      table(result.component, "configuration");
+  if (!result.vlm.empty())
+    md += "\n## VLM backends and prompts (paper's Table I)\n\n" +
+          table(result.vlm, "backend / prompt");
   result.markdown = md;
   io::write_file_atomic(out / "study.md", md);
   io::write_file_atomic(out / "table2.csv", csv(result.component));

@@ -11,11 +11,11 @@
 namespace ctxmap::reasoning {
 
 struct CompositeConfig {
-  int max_side = 768;         // longest side of the composite [px]; larger ones are scaled down
-  int jpeg_quality = 85;      // JPEG quality, 1..100
-  double crop_padding = 0.25; // close-up margin on each side, as a fraction of the box's size
-  double mask_alpha = 0.45;   // opacity of the green fill over the mask, 0..1
-  int outline_px = 2;         // width of the green mask outline at frame resolution [px]; 0 = none
+  int max_side = 768;          // longest side of the composite [px]; larger ones are scaled down
+  int jpeg_quality = 85;       // JPEG quality, 1..100
+  double crop_padding = 0.25;  // close-up margin on each side, as a fraction of the box's size
+  double mask_alpha = 0.45;    // opacity of the green fill over the mask, 0..1
+  int outline_px = 2;          // width of the green mask outline at frame resolution [px]; 0 = none
 };
 
 template <class V>

@@ -10,8 +10,8 @@ namespace ctxmap::reasoning {
 
 nlohmann::ordered_json to_gemini_schema(const nlohmann::ordered_json& schema) {
   if (!schema.is_object()) return schema;
-  static constexpr std::array<std::string_view, 6> kKept = {
-      "type", "required", "enum", "description", "nullable", "format"};
+  static constexpr std::array<std::string_view, 6> kKept = {"type",        "required", "enum",
+                                                            "description", "nullable", "format"};
   nlohmann::ordered_json out = nlohmann::ordered_json::object();
   for (const auto& [key, value] : schema.items()) {
     if (key == "properties" && value.is_object()) {

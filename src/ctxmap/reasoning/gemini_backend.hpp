@@ -2,9 +2,8 @@
 // Google Gemini generateContent. The key goes in the x-goog-api-key header, never in the URL, so it
 // cannot end up in a URL logged by a proxy or in an error message.
 
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "ctxmap/reasoning/vlm_backend.hpp"
 

@@ -4,12 +4,11 @@
 
 #include <algorithm>
 #include <cctype>
-#include <cstdint>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <ctime>
 #include <mutex>
-
 #include <nlohmann/json.hpp>
 
 namespace ctxmap::reasoning {

@@ -3,11 +3,10 @@
 // handle, so calls from several threads never share state.
 
 #include <map>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 #include "ctxmap/reasoning/vlm_backend.hpp"
 

@@ -26,9 +26,8 @@ std::string OpenAiBackend::request_body(const VlmRequest& request) const {
   nlohmann::ordered_json content = nlohmann::ordered_json::array();
   content.push_back({{"type", "text"}, {"text", request.prompt}});
   for (const auto& jpeg : request.jpeg_images) {
-    content.push_back(
-        {{"type", "image_url"},
-         {"image_url", {{"url", "data:image/jpeg;base64," + base64_encode(jpeg)}}}});
+    content.push_back({{"type", "image_url"},
+                       {"image_url", {{"url", "data:image/jpeg;base64," + base64_encode(jpeg)}}}});
   }
   nlohmann::ordered_json body;
   body["model"] = request.model;
@@ -38,11 +37,10 @@ std::string OpenAiBackend::request_body(const VlmRequest& request) const {
   // max_tokens rather than max_completion_tokens: vLLM, llama.cpp and Ollama know only this one.
   body["max_tokens"] = request.max_output_tokens;
   if (request.schema && config_.structured_output) {
-    body["response_format"] = {{"type", "json_schema"},
-                               {"json_schema",
-                                {{"name", "object_answer"},
-                                 {"strict", true},
-                                 {"schema", *request.schema}}}};
+    body["response_format"] = {
+        {"type", "json_schema"},
+        {"json_schema",
+         {{"name", "object_answer"}, {"strict", true}, {"schema", *request.schema}}}};
   }
   return body.dump();
 }

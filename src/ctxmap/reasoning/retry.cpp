@@ -24,8 +24,10 @@ QueryOutcome query_with_retries(const VlmBackend& backend, const VlmRequest& req
     throw core::Error("retry: jitter must be in [0, 1)");
 
   const auto do_sleep = [&](double s) {
-    if (sleep) sleep(s);
-    else std::this_thread::sleep_for(std::chrono::duration<double>(s));
+    if (sleep)
+      sleep(s);
+    else
+      std::this_thread::sleep_for(std::chrono::duration<double>(s));
   };
   // Seeded per query, so a run's waits are reproducible yet parallel queries spread apart.
   std::mt19937_64 rng(jitter_seed);

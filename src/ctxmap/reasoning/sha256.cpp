@@ -27,7 +27,9 @@ Sha256::Sha256() : ctx_(EVP_MD_CTX_new()) {
     throw core::Error("sha256: OpenSSL digest initialisation failed");
 }
 
-Sha256::~Sha256() { EVP_MD_CTX_free(static_cast<EVP_MD_CTX*>(ctx_)); }
+Sha256::~Sha256() {
+  EVP_MD_CTX_free(static_cast<EVP_MD_CTX*>(ctx_));
+}
 
 Sha256& Sha256::add(std::string_view part) {
   auto* ctx = static_cast<EVP_MD_CTX*>(ctx_);

@@ -59,9 +59,8 @@ std::vector<std::size_t> select_views(const std::vector<ViewCandidate>& candidat
     return better_view(candidates[a], candidates[b]);
   });
   std::vector<std::size_t> chosen{eligible.front()};
-  const std::size_t want = config.views == "single"
-                               ? 1
-                               : std::min<std::size_t>(config.max_views, eligible.size());
+  const std::size_t want =
+      config.views == "single" ? 1 : std::min<std::size_t>(config.max_views, eligible.size());
   if (want == 1) return chosen;
 
   const double largest = std::max(1, candidates[eligible.front()].mask_area);

@@ -31,13 +31,13 @@ void visit_fields(V& v, ViewSelectionConfig& c) {
 void validate(const ViewSelectionConfig& config);
 
 struct ViewCandidate {
-  int observation = 0;         // observation id
-  int frame = 0;               // frame index (recording)
-  int mask = 0;                // mask index within that frame
-  int mask_area = 0;           // [px]
-  core::Vec2 viewpoint{0, 0};  // camera position, map frame [m]; non-finite = unknown
+  int observation = 0;             // observation id
+  int frame = 0;                   // frame index (recording)
+  int mask = 0;                    // mask index within that frame
+  int mask_area = 0;               // [px]
+  core::Vec2 viewpoint{0, 0};      // camera position, map frame [m]; non-finite = unknown
   core::Vec2 object_centre{0, 0};  // the object's centre, map frame [m]
-  double mask_score = 1.0;     // segmenter confidence
+  double mask_score = 1.0;         // segmenter confidence
 };
 
 // Indices into candidates, in selection order. Only candidates with mask_area >= min_mask_area

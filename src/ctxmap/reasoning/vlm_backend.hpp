@@ -3,17 +3,16 @@
 // about a failure for the retry policy to decide whether to try again.
 
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <nlohmann/json.hpp>
 
 namespace ctxmap::reasoning {
 
 struct VlmRequest {
   std::string model;
-  std::string prompt;                   // the rendered prompt (role, task, ontology, format)
+  std::string prompt;                    // the rendered prompt (role, task, ontology, format)
   std::vector<std::string> jpeg_images;  // composite views, JPEG bytes, in order
   // When set, the backend asks for structured output with this JSON Schema (OpenAI
   // response_format json_schema strict; Gemini responseMimeType + responseSchema).

@@ -47,9 +47,12 @@ std::optional<CachedAnswer> VlmCache::get(const std::string& key) const {
 void VlmCache::put(const std::string& key, const std::string& backend, const std::string& model,
                    const CachedAnswer& answer) const {
   if (dir_.empty()) return;
-  const nlohmann::json doc = {{"format", "ctxmap-vlm-cache"}, {"format_version", 1},
-                              {"backend", backend},           {"model", model},
-                              {"text", answer.reply.text},    {"tokens_in", answer.reply.tokens_in},
+  const nlohmann::json doc = {{"format", "ctxmap-vlm-cache"},
+                              {"format_version", 1},
+                              {"backend", backend},
+                              {"model", model},
+                              {"text", answer.reply.text},
+                              {"tokens_in", answer.reply.tokens_in},
                               {"tokens_out", answer.reply.tokens_out},
                               {"latency_s", answer.latency_s}};
   const auto path = path_of(key);

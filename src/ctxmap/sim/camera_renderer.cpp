@@ -17,7 +17,8 @@ CameraRenderer::CameraRenderer(const World& world, const core::CameraModel& mode
   gaussians_.resize(kGaussians);
   for (double& g : gaussians_) g = table_rng.normal();
   gamma_.resize(kGammaSize);
-  for (int i = 0; i < kGammaSize; ++i) gamma_[i] = 255.0 * std::pow(i / double(kGammaSize - 1), 1.0 / 1.25);
+  for (int i = 0; i < kGammaSize; ++i)
+    gamma_[i] = 255.0 * std::pow(i / double(kGammaSize - 1), 1.0 / 1.25);
   const int w = model.width, h = model.height;
   rays_.resize(static_cast<std::size_t>(w) * h);
   tiles_x_ = (w + kTile - 1) / kTile;
@@ -56,7 +57,8 @@ RenderedView CameraRenderer::render(const core::Iso3& world_from_optical) const 
     if (p.shape == Shape::kFloor || p.shape == Shape::kCeiling) continue;
     near_bound[i] = (centre - centre.cwiseMax(p.aabb_min).cwiseMin(p.aabb_max)).norm();
   }
-  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return near_bound[a] < near_bound[b]; });
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int a, int b) { return near_bound[a] < near_bound[b]; });
   for (const int i : order) {
     const Primitive& p = prims[i];
     if (p.shape == Shape::kFloor || p.shape == Shape::kCeiling) {
@@ -93,7 +95,8 @@ RenderedView CameraRenderer::render(const core::Iso3& world_from_optical) const 
   }
 
   std::vector<Vec3> local_origins(prims.size());
-  for (std::size_t i = 0; i < prims.size(); ++i) local_origins[i] = prims[i].local_from_world * centre;
+  for (std::size_t i = 0; i < prims.size(); ++i)
+    local_origins[i] = prims[i].local_from_world * centre;
   const Eigen::Matrix3d r_wo = world_from_optical.linear();
   for (int ty = 0; ty < tiles_y_; ++ty)
     for (int tx = 0; tx < tiles_x_; ++tx) {
@@ -138,7 +141,8 @@ cv::Mat CameraRenderer::finish(const std::vector<cv::Mat>& colors, const CameraS
   const float inv = 1.0f / static_cast<float>(colors.size());
   const double half_diag2 = 0.25 * (double(w) * w + double(h) * h);
   std::vector<float> gain_u(w);  // vignetting is separable in u and v up to the constant
-  for (int u = 0; u < w; ++u) gain_u[u] = static_cast<float>((u - model_.cx) * (u - model_.cx) / half_diag2);
+  for (int u = 0; u < w; ++u)
+    gain_u[u] = static_cast<float>((u - model_.cx) * (u - model_.cx) / half_diag2);
   const float scale = static_cast<float>(kGammaSize - 1);
   for (int v = 0; v < h; ++v) {
     auto* dst = out.ptr<cv::Vec3b>(v);

@@ -2,9 +2,8 @@
 // Renders RGB images and exactly aligned instance masks by casting one ray per pixel centre through
 // the (distorted) camera model into the world.
 
-#include <vector>
-
 #include <opencv2/core.hpp>
+#include <vector>
 
 #include "ctxmap/core/camera.hpp"
 #include "ctxmap/core/rng.hpp"
@@ -24,7 +23,8 @@ class CameraRenderer {
 
   RenderedView render(const core::Iso3& world_from_optical) const;
   // Camera effects on one or more views (averaged = motion blur): vignetting, noise, 8-bit BGR.
-  cv::Mat finish(const std::vector<cv::Mat>& colors, const CameraSimSpec& spec, core::Rng& rng) const;
+  cv::Mat finish(const std::vector<cv::Mat>& colors, const CameraSimSpec& spec,
+                 core::Rng& rng) const;
 
   const core::CameraModel& model() const { return model_; }
 
@@ -38,7 +38,8 @@ class CameraRenderer {
   core::CameraModel model_;
   std::vector<core::Vec3> rays_;  // per pixel, optical frame, unit length
   int tiles_x_ = 0, tiles_y_ = 0;
-  std::vector<Eigen::Vector4d> tile_bounds_;  // normalized x/z, y/z bounds: min x, max x, min y, max y
+  std::vector<Eigen::Vector4d>
+      tile_bounds_;  // normalized x/z, y/z bounds: min x, max x, min y, max y
 };
 
 }  // namespace ctxmap::sim

@@ -14,7 +14,8 @@ core::Pose2 OdometrySimulator::step(const core::Pose2& true_from, const core::Po
   core::Pose2 noisy = inc;
   if (dist > 0) {
     // Error along the direction of travel: scale error plus a random walk in sqrt(distance).
-    const double along = dist * scale_error_ + spec_.translation_noise * std::sqrt(dist) * rng_.normal();
+    const double along =
+        dist * scale_error_ + spec_.translation_noise * std::sqrt(dist) * rng_.normal();
     noisy.x += along * inc.x / dist;
     noisy.y += along * inc.y / dist;
   }

@@ -1,7 +1,7 @@
 #include "ctxmap/sim/prefabs.hpp"
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <functional>
 #include <map>
 #include <numbers>
@@ -35,8 +35,8 @@ class Builder {
     return box(cx, cy, z0 + 0.5 * sz, sx, sy, sz, color, texture);
   }
   // Cylinder along axis 'x', 'y' or 'z' through (cx, cy, cz).
-  PartSpec& cylinder(double cx, double cy, double cz, double r, double length, char axis,
-                     Rgb color, const std::string& texture = "plain") {
+  PartSpec& cylinder(double cx, double cy, double cz, double r, double length, char axis, Rgb color,
+                     const std::string& texture = "plain") {
     PartSpec p;
     p.shape = "cylinder";
     p.pose.x = cx, p.pose.y = cy, p.pose.z = cz;
@@ -90,7 +90,8 @@ void euro_pallet(Builder& b) {
 }
 
 void pallet_jack(Builder& b) {
-  // Hand pallet truck: two forks pointing along +x, hydraulic unit, steering wheel and handle at -x.
+  // Hand pallet truck: two forks pointing along +x, hydraulic unit, steering wheel and handle at
+  // -x.
   const Rgb body = b.main();
   for (double y : {-0.19, 0.19}) {
     b.block(0.0, y, 0.03, 1.15, 0.16, 0.06, kDark, "metal");
@@ -210,7 +211,8 @@ void conveyor(Builder& b) {
     b.block(0, y, 0.1, 2.9, 0.04, 0.06, c, "metal");
     b.block(0, y, 0.68, 3.0, 0.05, 0.12, c, "metal");
   }
-  for (double x = -1.45; x <= 1.46; x += 0.1) b.cylinder(x, 0, 0.76, 0.03, 0.72, 'y', kSteel, "metal");
+  for (double x = -1.45; x <= 1.46; x += 0.1)
+    b.cylinder(x, 0, 0.76, 0.03, 0.72, 'y', kSteel, "metal");
   b.block(1.1, 0.48, 0.4, 0.3, 0.16, 0.2, Rgb{40, 90, 160}, "metal");
   b.model.load_point = core::Vec3(0, 0, 0.79);
 }
@@ -224,7 +226,8 @@ void tool_cabinet(Builder& b) {
       b.block(x, y, 0.085, 0.06, 0.06, 0.03, kSteel, "metal");
     }
   b.block(0, 0, 0.1, 0.7, 0.45, 0.9, c, "metal");
-  for (double z : {0.25, 0.45, 0.62, 0.78, 0.9}) b.block(0.353, 0, z, 0.008, 0.36, 0.02, kSteel, "metal");
+  for (double z : {0.25, 0.45, 0.62, 0.78, 0.9})
+    b.block(0.353, 0, z, 0.008, 0.36, 0.02, kSteel, "metal");
   b.block(0, 0, 1.0, 0.72, 0.47, 0.03, kDark);
   b.cylinder(-0.4, 0, 0.85, 0.015, 0.4, 'y', kSteel, "metal");
 }

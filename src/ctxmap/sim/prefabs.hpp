@@ -14,7 +14,7 @@ struct PrefabModel {
   std::vector<PartSpec> parts;
   // Where an object carried on it stands; build_prefab always fills it in.
   std::optional<core::Vec3> load_point;
-  int label_part = -1;                         // part that gets the object's labels
+  int label_part = -1;  // part that gets the object's labels
   std::string label_face = "+x";
 };
 

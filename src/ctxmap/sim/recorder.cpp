@@ -92,8 +92,9 @@ SimulateSummary simulate(const Scene& scene, const SimulateOptions& options) {
   constexpr std::int64_t kStartStampNs = 1'700'000'000'000'000'000LL;
 
   core::Progress progress("simulate", frame_count);
-  const int threads = options.config.threads > 0 ? options.config.threads
-                                                  : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int threads = options.config.threads > 0
+                          ? options.config.threads
+                          : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
   tbb::parallel_for(0, frame_count, [&](int k) {
     io::FrameData frame;
@@ -137,7 +138,8 @@ SimulateSummary simulate(const Scene& scene, const SimulateOptions& options) {
   for (bool b : has_image) summary.images += b;
   summary.route_length_m = route.length();
   summary.duration_s = route.duration();
-  summary.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  summary.wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   return summary;
 }
 

@@ -11,7 +11,8 @@ Route::Route(const RouteSpec& spec) {
   segments_.push_back({0, 0, last_, last_});
   auto turn_to = [&](double yaw) {
     const double d = core::normalize_angle(yaw - last_.theta);
-    if (std::abs(d) > 1e-9) add({last_.x, last_.y, core::normalize_angle(yaw)}, std::abs(d) / spec.turn_rate);
+    if (std::abs(d) > 1e-9)
+      add({last_.x, last_.y, core::normalize_angle(yaw)}, std::abs(d) / spec.turn_rate);
   };
   for (std::size_t i = 0; i < spec.waypoints.size(); ++i) {
     const WaypointSpec& w = spec.waypoints[i];

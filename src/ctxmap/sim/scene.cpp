@@ -45,13 +45,17 @@ void validate(Scene& scene, const YAML::Node& root, const std::string& file) {
     ObjectSpec& o = scene.objects[i];
     const YAML::Node node = objects[i];
     const std::string path = "objects[" + std::to_string(i) + "]";
-    if (o.id < 1 || o.id > 65535) fail_at(child_or(node, "id"), file, path + ".id", "must be in 1..65535");
+    if (o.id < 1 || o.id > 65535)
+      fail_at(child_or(node, "id"), file, path + ".id", "must be in 1..65535");
     if (!ids.insert(o.id).second)
-      fail_at(child_or(node, "id"), file, path + ".id", "duplicate instance id " + std::to_string(o.id));
+      fail_at(child_or(node, "id"), file, path + ".id",
+              "duplicate instance id " + std::to_string(o.id));
     if (o.name.empty()) o.name = o.class_name + "_" + std::to_string(o.id);
     if (!names.emplace(o.name, i).second)
-      fail_at(child_or(node, "name"), file, path + ".name", "duplicate object name '" + o.name + "'");
-    if (o.class_name.empty()) fail_at(child_or(node, "class"), file, path + ".class", "must not be empty");
+      fail_at(child_or(node, "name"), file, path + ".name",
+              "duplicate object name '" + o.name + "'");
+    if (o.class_name.empty())
+      fail_at(child_or(node, "class"), file, path + ".class", "must not be empty");
     const auto m = core::parse_movability(o.movability);
     if (!m || *m == core::Movability::kUnknown)
       fail_at(child_or(node, "movability"), file, path + ".movability",
@@ -75,7 +79,8 @@ void validate(Scene& scene, const YAML::Node& root, const std::string& file) {
       const std::string pp = path + ".parts[" + std::to_string(k) + "]";
       for (double s : p.size)
         if (!(s > 0)) fail_at(child_or(pn, "size"), file, pp + ".size", "extents must be positive");
-      if (p.radius < 0) fail_at(child_or(pn, "radius"), file, pp + ".radius", "must not be negative");
+      if (p.radius < 0)
+        fail_at(child_or(pn, "radius"), file, pp + ".radius", "must not be negative");
     }
   }
   // Carriers must exist and must not form a loop (a pallet on itself would never be placed).
@@ -98,23 +103,30 @@ void validate(Scene& scene, const YAML::Node& root, const std::string& file) {
     const LaserSimSpec& l = r.lasers[i];
     const YAML::Node ln = robot["lasers"] ? robot["lasers"][i] : robot;
     const std::string path = "robot.lasers[" + std::to_string(i) + "]";
-    if (!sensor_names.insert(l.name).second) fail_at(ln, file, path + ".name", "duplicate sensor name");
+    if (!sensor_names.insert(l.name).second)
+      fail_at(ln, file, path + ".name", "duplicate sensor name");
     check_positive(l.fov_deg, child_or(ln, "fov_deg"), file, path + ".fov_deg");
     if (l.fov_deg > 360) fail_at(child_or(ln, "fov_deg"), file, path + ".fov_deg", "at most 360");
-    check_positive(l.resolution_deg, child_or(ln, "resolution_deg"), file, path + ".resolution_deg");
+    check_positive(l.resolution_deg, child_or(ln, "resolution_deg"), file,
+                   path + ".resolution_deg");
     if (!(l.range_max > l.range_min && l.range_min >= 0))
-      fail_at(child_or(ln, "range_max"), file, path + ".range_max", "needs 0 <= range_min < range_max");
-    if (l.noise_std < 0) fail_at(child_or(ln, "noise_std"), file, path + ".noise_std", "must not be negative");
+      fail_at(child_or(ln, "range_max"), file, path + ".range_max",
+              "needs 0 <= range_min < range_max");
+    if (l.noise_std < 0)
+      fail_at(child_or(ln, "noise_std"), file, path + ".noise_std", "must not be negative");
     if (l.dropout_prob < 0 || l.dropout_prob > 1)
       fail_at(child_or(ln, "dropout_prob"), file, path + ".dropout_prob", "must be in 0..1");
   }
   const YAML::Node cam = child_or(robot, "camera");
   if (r.camera.width < 8 || r.camera.height < 8 || r.camera.width > 8192 || r.camera.height > 8192)
-    fail_at(child_or(cam, "width"), file, "robot.camera.width", "image size must be 8..8192 pixels");
+    fail_at(child_or(cam, "width"), file, "robot.camera.width",
+            "image size must be 8..8192 pixels");
   if (!(r.camera.hfov_deg > 1 && r.camera.hfov_deg < 170))
-    fail_at(child_or(cam, "hfov_deg"), file, "robot.camera.hfov_deg", "must be in (1, 170) degrees");
+    fail_at(child_or(cam, "hfov_deg"), file, "robot.camera.hfov_deg",
+            "must be in (1, 170) degrees");
   if (r.camera.motion_blur_samples < 1)
-    fail_at(child_or(cam, "motion_blur_samples"), file, "robot.camera.motion_blur_samples", "must be >= 1");
+    fail_at(child_or(cam, "motion_blur_samples"), file, "robot.camera.motion_blur_samples",
+            "must be >= 1");
   check_positive(r.laser_rate_hz, child_or(robot, "laser_rate_hz"), file, "robot.laser_rate_hz");
   check_positive(r.camera_rate_hz, child_or(robot, "camera_rate_hz"), file, "robot.camera_rate_hz");
   if (r.camera_rate_hz > r.laser_rate_hz)

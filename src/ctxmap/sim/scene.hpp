@@ -6,8 +6,8 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
-#include <type_traits>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "ctxmap/core/config_fields.hpp"
@@ -29,10 +29,10 @@ struct LabelSpec {
 };
 
 struct PartSpec {
-  std::string shape = "box";  // box | cylinder | sphere
-  core::XyzRpy pose;          // part centre in the object frame
+  std::string shape = "box";                  // box | cylinder | sphere
+  core::XyzRpy pose;                          // part centre in the object frame
   std::array<double, 3> size{0.1, 0.1, 0.1};  // box: extents; cylinder: [2r, 2r, length along z]
-  double radius = 0.0;        // cylinder/sphere; 0 = take it from size
+  double radius = 0.0;                        // cylinder/sphere; 0 = take it from size
   Rgb color{128, 128, 128};
   std::string texture = "plain";  // plain | wood | noise | stripes | checker | metal
   double texture_scale = 1.0;     // pattern period scale
@@ -49,13 +49,13 @@ struct ObjectSpec {
   std::string class_name;
   std::string movability;  // immovable | movable | mobile
   std::vector<std::string> aliases;
-  std::string prefab;              // optional built-in model (docs/scenes.md lists them)
+  std::string prefab;                    // optional built-in model (docs/scenes.md lists them)
   std::array<double, 3> scale{1, 1, 1};  // prefab size multipliers (x, y, z)
-  Rgb color{0, 0, 0};             // prefab main colour; (0,0,0) = the prefab's own
-  PlanarPose pose;                 // in the world, or in the carrier's load frame when `on` is set
-  std::string on;                  // name of the object it stands on (pallet on a pallet jack)
-  std::vector<PartSpec> parts;     // added to the prefab's parts, or the whole model without one
-  std::vector<LabelSpec> labels;   // put on the prefab's label face
+  Rgb color{0, 0, 0};                    // prefab main colour; (0,0,0) = the prefab's own
+  PlanarPose pose;                // in the world, or in the carrier's load frame when `on` is set
+  std::string on;                 // name of the object it stands on (pallet on a pallet jack)
+  std::vector<PartSpec> parts;    // added to the prefab's parts, or the whole model without one
+  std::vector<LabelSpec> labels;  // put on the prefab's label face
 };
 
 struct WallSpec {  // interior walls and pillars, part of the structure (instance 0)
@@ -63,7 +63,7 @@ struct WallSpec {  // interior walls and pillars, part of the structure (instanc
   std::array<double, 2> to{1, 0};
   double thickness = 0.2;
   double height = 0.0;  // 0 = hall height
-  Rgb color{0, 0, 0};  // (0,0,0) = hall wall colour
+  Rgb color{0, 0, 0};   // (0,0,0) = hall wall colour
 };
 
 struct MarkingSpec {  // painted floor line
@@ -110,9 +110,9 @@ struct CameraSimSpec {
   double hfov_deg = 80.0;
   core::XyzRpy pose;  // camera body frame (x forward, z up) in base_link
   std::array<double, 5> distortion{0, 0, 0, 0, 0};  // k1 k2 p1 p2 k3
-  double noise_std = 2.0;   // pixel noise, grey levels
-  double vignetting = 0.2;  // brightness loss at the image corners
-  int motion_blur_samples = 1;  // > 1 averages renders over the exposure
+  double noise_std = 2.0;                           // pixel noise, grey levels
+  double vignetting = 0.2;                          // brightness loss at the image corners
+  int motion_blur_samples = 1;                      // > 1 averages renders over the exposure
   double exposure_s = 0.02;
 };
 

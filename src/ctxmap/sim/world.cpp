@@ -1,11 +1,10 @@
 #include "ctxmap/sim/world.hpp"
 
-#include <opencv2/imgproc.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <map>
 #include <numbers>
+#include <opencv2/imgproc.hpp>
 
 #include "ctxmap/core/error.hpp"
 #include "ctxmap/sim/prefabs.hpp"
@@ -19,11 +18,13 @@ using core::Vec3;
 
 constexpr double kPi = std::numbers::pi;
 
-Vec3 to_albedo(const Rgb& c) { return Vec3(c[0], c[1], c[2]) / 255.0; }
+Vec3 to_albedo(const Rgb& c) {
+  return Vec3(c[0], c[1], c[2]) / 255.0;
+}
 
 Texture parse_texture(const std::string& name) {
   static const std::map<std::string, Texture> table = {
-      {"plain", Texture::kPlain},     {"wood", Texture::kWood},     {"noise", Texture::kNoise},
+      {"plain", Texture::kPlain},     {"wood", Texture::kWood},       {"noise", Texture::kNoise},
       {"stripes", Texture::kStripes}, {"checker", Texture::kChecker}, {"metal", Texture::kMetal}};
   return table.at(name);
 }
@@ -62,15 +63,20 @@ double value_noise(const Vec3& p) {
   return (a + (b - a) * tu) * (1 - tv) + (c + (d - c) * tu) * tv;
 }
 
-double fract(double v) { return v - std::floor(v); }
+double fract(double v) {
+  return v - std::floor(v);
+}
 
 // Face coordinates of a local point on a box face: u to the right and v up, as seen by a viewer
 // in front of the face.
 Vec2 face_uv(int axis, double sign, const Vec3& p) {
   switch (axis) {
-    case 0: return {sign * p.y(), p.z()};
-    case 1: return {-sign * p.x(), p.z()};
-    default: return {-p.y(), p.x()};
+    case 0:
+      return {sign * p.y(), p.z()};
+    case 1:
+      return {-sign * p.x(), p.z()};
+    default:
+      return {-p.y(), p.x()};
   }
 }
 
@@ -141,8 +147,9 @@ void update_aabb(Primitive& p) {
 
 // Andrew's monotone chain; returns the hull counter-clockwise without repeating the first point.
 std::vector<Vec2> convex_hull(std::vector<Vec2> pts) {
-  std::sort(pts.begin(), pts.end(),
-            [](const Vec2& a, const Vec2& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
+  std::sort(pts.begin(), pts.end(), [](const Vec2& a, const Vec2& b) {
+    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+  });
   if (pts.size() < 3) return pts;
   auto cross = [](const Vec2& o, const Vec2& a, const Vec2& b) {
     return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
@@ -265,7 +272,8 @@ void World::add_structure(const Scene& scene) {
     const Vec2 dir = b - a;
     Primitive p;
     p.shape = Shape::kBox;
-    p.world_from_local.translation() = Vec3(0.5 * (a.x() + b.x()), 0.5 * (a.y() + b.y()), 0.5 * height);
+    p.world_from_local.translation() =
+        Vec3(0.5 * (a.x() + b.x()), 0.5 * (a.y() + b.y()), 0.5 * height);
     p.world_from_local.linear() =
         Eigen::AngleAxisd(std::atan2(dir.y(), dir.x()), Vec3::UnitZ()).toRotationMatrix();
     p.half_size = Vec3(0.5 * dir.norm(), 0.5 * thickness, 0.5 * height);
@@ -304,13 +312,16 @@ void World::add_object(const ObjectSpec& spec, const Iso3& world_from_object,
   for (std::size_t i = 0; i < parts.size(); ++i) {
     const PartSpec& part = parts[i];
     Primitive p;
-    p.shape = part.shape == "box" ? Shape::kBox : part.shape == "cylinder" ? Shape::kCylinder : Shape::kSphere;
+    p.shape = part.shape == "box"        ? Shape::kBox
+              : part.shape == "cylinder" ? Shape::kCylinder
+                                         : Shape::kSphere;
     p.world_from_local = world_from_object * part.pose.to_iso3();
     if (p.shape == Shape::kBox) {
       p.half_size = 0.5 * Vec3(part.size[0], part.size[1], part.size[2]);
     } else {
       p.radius = part.radius > 0 ? part.radius : 0.5 * part.size[0];
-      p.half_size = Vec3(p.radius, p.radius, p.shape == Shape::kSphere ? p.radius : 0.5 * part.size[2]);
+      p.half_size =
+          Vec3(p.radius, p.radius, p.shape == Shape::kSphere ? p.radius : 0.5 * part.size[2]);
     }
     p.instance = spec.id;
     p.material.albedo = to_albedo(part.color);
@@ -363,7 +374,8 @@ std::optional<Hit> World::intersect_local(int index, const Vec3& o, const Vec3& 
       hit.local_normal = Vec3(0, 0, p.shape == Shape::kFloor ? 1.0 : -1.0);
       return hit;
     }
-    default: break;
+    default:
+      break;
   }
   const Vec3 d = p.local_from_world.linear() * dir;
   if (p.shape == Shape::kBox) {
@@ -471,10 +483,13 @@ Vec3 World::shade(const Hit& hit, const Vec3& ray_dir) const {
   Vec3 albedo = m.albedo;
   const double s = m.texture_scale;
   switch (m.texture) {
-    case Texture::kPlain: break;
+    case Texture::kPlain:
+      break;
     case Texture::kWood: {
-      const double grain = std::sin(2 * kPi * (q.y() * 22.0 + q.z() * 30.0 + 0.6 * std::sin(q.x() * 4.0)) / s);
-      albedo *= 0.88 + 0.08 * grain + 0.1 * (value_noise(Vec3(q.x() * 3, q.y() * 40, q.z() * 40) / s) - 0.5);
+      const double grain =
+          std::sin(2 * kPi * (q.y() * 22.0 + q.z() * 30.0 + 0.6 * std::sin(q.x() * 4.0)) / s);
+      albedo *= 0.88 + 0.08 * grain +
+                0.1 * (value_noise(Vec3(q.x() * 3, q.y() * 40, q.z() * 40) / s) - 0.5);
       break;
     }
     case Texture::kNoise: {
@@ -489,7 +504,8 @@ Vec3 World::shade(const Hit& hit, const Vec3& ray_dir) const {
     }
     case Texture::kChecker: {
       const double cell = 0.05 * s;
-      const bool wire = fract(q.x() / cell) < 0.18 || fract(q.y() / cell) < 0.18 || fract(q.z() / cell) < 0.18;
+      const bool wire =
+          fract(q.x() / cell) < 0.18 || fract(q.y() / cell) < 0.18 || fract(q.z() / cell) < 0.18;
       albedo *= wire ? 1.25 : 0.35;
       break;
     }
@@ -503,12 +519,14 @@ Vec3 World::shade(const Hit& hit, const Vec3& ray_dir) const {
       const Vec2 ab = b - a;
       const double len2 = ab.squaredNorm();
       const double u = len2 > 0 ? std::clamp((x - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-      if ((a + u * ab - x).norm() <= 0.5 * mk.width) albedo = to_albedo(mk.color) * (0.9 + 0.1 * value_noise(Vec3(q.x(), q.y(), 0) * 30));
+      if ((a + u * ab - x).norm() <= 0.5 * mk.width)
+        albedo = to_albedo(mk.color) * (0.9 + 0.1 * value_noise(Vec3(q.x(), q.y(), 0) * 30));
     }
   }
   for (const Label& l : p.labels) {
     if (std::abs(hit.local_normal[l.axis] - l.sign) > 1e-9) continue;
-    // Face coordinates are centred on the face, whose centre is the part's origin shifted along the axis.
+    // Face coordinates are centred on the face, whose centre is the part's origin shifted along the
+    // axis.
     const Vec2 uv = face_uv(l.axis, l.sign, q);
     if (uv.x() < l.u0 || uv.x() > l.u1 || uv.y() < l.v0 || uv.y() > l.v1) continue;
     const double cu = (uv.x() - l.u0) / (l.u1 - l.u0) * (l.image.cols - 1);

@@ -3,11 +3,10 @@
 // simulator intersect, so that images, masks and scans all come from one geometry.
 
 #include <memory>
+#include <opencv2/core.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <opencv2/core.hpp>
 
 #include "ctxmap/core/geometry.hpp"
 #include "ctxmap/core/semantics.hpp"
@@ -19,8 +18,8 @@ enum class Shape { kBox, kCylinder, kSphere, kFloor, kCeiling };
 enum class Texture { kPlain, kWood, kNoise, kStripes, kChecker, kMetal };
 
 struct Label {
-  int axis = 0;       // face normal axis in the part frame (0 x, 1 y, 2 z)
-  double sign = 1.0;  // +1 / -1 face
+  int axis = 0;           // face normal axis in the part frame (0 x, 1 y, 2 z)
+  double sign = 1.0;      // +1 / -1 face
   double u0, u1, v0, v1;  // plate rectangle in face coordinates [m]
   cv::Mat image;          // BGR, row 0 at the top of the plate
 };
@@ -46,10 +45,10 @@ struct Primitive {
 };
 
 struct Hit {
-  double t = 0.0;            // distance along the (unit) ray
+  double t = 0.0;  // distance along the (unit) ray
   int primitive = -1;
-  core::Vec3 local_point;    // hit point in the primitive frame
-  core::Vec3 local_normal;   // outward unit normal in the primitive frame
+  core::Vec3 local_point;   // hit point in the primitive frame
+  core::Vec3 local_normal;  // outward unit normal in the primitive frame
 };
 
 struct ObjectInfo {

@@ -26,10 +26,12 @@ std::vector<LaserFrame> frames_from_recording(const io::Recording& rec) {
       for (std::size_t b = 0; b < scan.ranges.size(); ++b) {
         const float r = scan.ranges[b];
         const double a = spec.beam_angle(static_cast<int>(b));
-        const core::Vec3 dir = base_from_laser[l].linear() * core::Vec3(std::cos(a), std::sin(a), 0);
+        const core::Vec3 dir =
+            base_from_laser[l].linear() * core::Vec3(std::cos(a), std::sin(a), 0);
         if (spec.is_valid(r)) {
           const core::Vec3 p = base_from_laser[l] * core::Vec3(r * std::cos(a), r * std::sin(a), 0);
-          frame.endpoints.push_back({core::Vec2(p.x(), p.y()), origin, static_cast<int>(l), static_cast<int>(b)});
+          frame.endpoints.push_back(
+              {core::Vec2(p.x(), p.y()), origin, static_cast<int>(l), static_cast<int>(b)});
         } else if (std::isinf(r) && r > 0) {
           frame.no_return.emplace_back(core::Vec2(dir.x(), dir.y()).normalized(), origin);
         }
@@ -55,7 +57,8 @@ std::vector<LaserFrame> frames_from_carmen(const io::CarmenLog& log) {
       const double a = rec.angle_min + b * rec.angle_increment + mount.theta;
       const core::Vec2 dir(std::cos(a), std::sin(a));
       if (std::isfinite(r) && r > 0.0f && r < rec.range_max) {
-        frame.endpoints.push_back({mount.translation() + double(r) * dir, mount.translation(), 0, static_cast<int>(b)});
+        frame.endpoints.push_back(
+            {mount.translation() + double(r) * dir, mount.translation(), 0, static_cast<int>(b)});
       } else if (r >= rec.range_max) {
         frame.no_return.emplace_back(dir, mount.translation());
       }

@@ -8,7 +8,6 @@ namespace {
 
 constexpr int kSubdivisions = 8;  // kernel table resolution: 1/8 cell
 
-
 }  // namespace
 
 LikelihoodField::LikelihoodField(double resolution, double sigma)
@@ -25,7 +24,8 @@ LikelihoodField::LikelihoodField(double resolution, double sigma)
 }
 
 void LikelihoodField::ensure_contains(int px, int py) {
-  if (px >= patch_x0_ && py >= patch_y0_ && px < patch_x0_ + patches_w_ && py < patch_y0_ + patches_h_)
+  if (px >= patch_x0_ && py >= patch_y0_ && px < patch_x0_ + patches_w_ &&
+      py < patch_y0_ + patches_h_)
     return;
   // Grow with slack so that a robot driving into new space does not regrow at every scan.
   const int slack = 4;
@@ -36,7 +36,8 @@ void LikelihoodField::ensure_contains(int px, int py) {
   std::vector<std::shared_ptr<Patch>> grown(static_cast<std::size_t>(x1 - x0) * (y1 - y0));
   for (int y = 0; y < patches_h_; ++y)
     for (int x = 0; x < patches_w_; ++x)
-      grown[(y + patch_y0_ - y0) * (x1 - x0) + (x + patch_x0_ - x0)] = std::move(patches_[y * patches_w_ + x]);
+      grown[(y + patch_y0_ - y0) * (x1 - x0) + (x + patch_x0_ - x0)] =
+          std::move(patches_[y * patches_w_ + x]);
   patches_ = std::move(grown);
   patch_x0_ = x0, patch_y0_ = y0, patches_w_ = x1 - x0, patches_h_ = y1 - y0;
 }
@@ -58,8 +59,10 @@ void LikelihoodField::insert(const std::vector<core::Vec2>& points) {
     // when some cell in it actually rises (revisited walls mostly leave patches untouched).
     for (int py = y0 >> kPatchBits; py <= (y0 + w - 1) >> kPatchBits; ++py)
       for (int px = x0 >> kPatchBits; px <= (x0 + w - 1) >> kPatchBits; ++px) {
-        const int ya = std::max(y0, py << kPatchBits), yb = std::min(y0 + w, (py + 1) << kPatchBits);
-        const int xa = std::max(x0, px << kPatchBits), xb = std::min(x0 + w, (px + 1) << kPatchBits);
+        const int ya = std::max(y0, py << kPatchBits),
+                  yb = std::min(y0 + w, (py + 1) << kPatchBits);
+        const int xa = std::max(x0, px << kPatchBits),
+                  xb = std::min(x0 + w, (px + 1) << kPatchBits);
         ensure_contains(px, py);
         std::shared_ptr<Patch>& slot = patches_[(py - patch_y0_) * patches_w_ + (px - patch_x0_)];
         bool writable = slot && slot.use_count() == 1;
@@ -117,7 +120,8 @@ double LikelihoodField::value_and_gradient(const core::Vec2& p, core::Vec2& grad
 }
 
 std::size_t LikelihoodField::patch_count() const {
-  return std::count_if(patches_.begin(), patches_.end(), [](const auto& p) { return p != nullptr; });
+  return std::count_if(patches_.begin(), patches_.end(),
+                       [](const auto& p) { return p != nullptr; });
 }
 
 std::size_t LikelihoodField::shared_patch_count() const {

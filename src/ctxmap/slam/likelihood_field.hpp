@@ -44,8 +44,8 @@ class LikelihoodField {
   double resolution_;
   double inv_resolution_;
   double sigma_;
-  int radius_;                   // kernel half width in cells
-  std::vector<float> kernel2_;   // exp(-d^2/2s^2) by squared distance in (1/8 cell)^2 units
+  int radius_;                       // kernel half width in cells
+  std::vector<float> kernel2_;       // exp(-d^2/2s^2) by squared distance in (1/8 cell)^2 units
   int patch_x0_ = 0, patch_y0_ = 0;  // patch coordinates of patches_[0]
   int patches_w_ = 0, patches_h_ = 0;
   std::vector<std::shared_ptr<Patch>> patches_;

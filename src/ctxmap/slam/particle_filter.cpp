@@ -4,7 +4,6 @@
 #include <tbb/parallel_for.h>
 
 #include <Eigen/Cholesky>
-
 #include <algorithm>
 #include <cmath>
 #include <thread>
@@ -25,7 +24,8 @@ std::vector<core::Vec2> thin_points(const LaserFrame& frame, double voxel, doubl
     if (r < min_range || r > max_range) continue;
     const auto ix = static_cast<std::int64_t>(std::floor(e.point.x() * inv));
     const auto iy = static_cast<std::int64_t>(std::floor(e.point.y() * inv));
-    const std::uint64_t key = (static_cast<std::uint64_t>(ix) << 32) ^ static_cast<std::uint32_t>(iy);
+    const std::uint64_t key =
+        (static_cast<std::uint64_t>(ix) << 32) ^ static_cast<std::uint32_t>(iy);
     if (seen.insert(key).second) out.push_back(e.point);
   }
   return out;
@@ -42,8 +42,10 @@ core::Pose2 ParticleFilter::sample_motion(const core::Pose2& pose, const core::P
   // GMapping-style odometry model: each component's noise grows with the motion that causes it.
   const double trans = std::hypot(d.x, d.y), rot = std::abs(d.theta);
   core::Pose2 noisy = d;
-  noisy.x += rng.normal() * (config_.srr * std::abs(d.x) + config_.str * rot + 0.3 * config_.srr * std::abs(d.y));
-  noisy.y += rng.normal() * (config_.srr * std::abs(d.y) + config_.str * rot + 0.3 * config_.srr * std::abs(d.x));
+  noisy.x += rng.normal() *
+             (config_.srr * std::abs(d.x) + config_.str * rot + 0.3 * config_.srr * std::abs(d.y));
+  noisy.y += rng.normal() *
+             (config_.srr * std::abs(d.y) + config_.str * rot + 0.3 * config_.srr * std::abs(d.x));
   noisy.theta += rng.normal() * (config_.stt * rot + config_.srt * trans);
   return pose * noisy;
 }
@@ -58,7 +60,8 @@ bool ParticleFilter::add_frame(const LaserFrame& frame) {
     return true;
   }
   const core::Pose2 delta = core::relative(last_odom_, frame.odom);
-  if (std::hypot(delta.x, delta.y) < config_.linear_update && std::abs(delta.theta) < config_.angular_update)
+  if (std::hypot(delta.x, delta.y) < config_.linear_update &&
+      std::abs(delta.theta) < config_.angular_update)
     return false;
   integrate(frame, delta, false);
   last_integrated_ = static_cast<int>(fed_.size()) - 1;
@@ -75,8 +78,9 @@ void ParticleFilter::integrate(const LaserFrame& frame, const core::Pose2& delta
   const std::uint64_t step = static_cast<std::uint64_t>(stats_.processed);
   std::vector<int> rejected(particles_.size(), 0);
 
-  const int threads = config_.threads > 0 ? config_.threads
-                                          : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int threads = config_.threads > 0
+                          ? config_.threads
+                          : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
   // Proposal and weight: independent per particle, each with its own random stream.
   if (!first) {
@@ -101,10 +105,12 @@ void ParticleFilter::integrate(const LaserFrame& frame, const core::Pose2& delta
           d.x() = std::clamp(d.x(), -0.05, 0.05);
           d.y() = std::clamp(d.y(), -0.05, 0.05);
           d.z() = std::clamp(d.z(), -0.02, 0.02);
-          p.pose = {p.pose.x + d.x(), p.pose.y + d.y(), core::normalize_angle(p.pose.theta + d.z())};
+          p.pose = {p.pose.x + d.x(), p.pose.y + d.y(),
+                    core::normalize_angle(p.pose.theta + d.z())};
         }
       }
-      p.log_weight += log_likelihood(p.fine, config_.sigma, config_.likelihood_sigma, match_points, p.pose);
+      p.log_weight +=
+          log_likelihood(p.fine, config_.sigma, config_.likelihood_sigma, match_points, p.pose);
     });
     for (int r : rejected) stats_.rejected_matches += r;
     resample_if_needed();
@@ -127,9 +133,11 @@ void ParticleFilter::integrate(const LaserFrame& frame, const core::Pose2& delta
 }
 
 double ParticleFilter::effective_sample_size() const {
-  const double lmax = std::max_element(particles_.begin(), particles_.end(), [](const Particle& a, const Particle& b) {
-                        return a.log_weight < b.log_weight;
-                      })->log_weight;
+  const double lmax = std::max_element(particles_.begin(), particles_.end(),
+                                       [](const Particle& a, const Particle& b) {
+                                         return a.log_weight < b.log_weight;
+                                       })
+                          ->log_weight;
   const double gain = 1.0 / (config_.likelihood_gain * particles_.size());
   double sum = 0, sum2 = 0;
   for (const Particle& p : particles_) sum += std::exp(gain * (p.log_weight - lmax));
@@ -145,9 +153,11 @@ void ParticleFilter::resample_if_needed() {
   const double neff = effective_sample_size();
   stats_.last_neff = neff;
   if (neff >= config_.resample_threshold * n) return;
-  const double lmax = std::max_element(particles_.begin(), particles_.end(), [](const Particle& a, const Particle& b) {
-                        return a.log_weight < b.log_weight;
-                      })->log_weight;
+  const double lmax = std::max_element(particles_.begin(), particles_.end(),
+                                       [](const Particle& a, const Particle& b) {
+                                         return a.log_weight < b.log_weight;
+                                       })
+                          ->log_weight;
   const double gain = 1.0 / (config_.likelihood_gain * n);
   std::vector<double> cumulative(n);
   double sum = 0;
@@ -178,7 +188,9 @@ int ParticleFilter::best_particle() const {
   return best;
 }
 
-const LikelihoodField& ParticleFilter::best_map() const { return particles_[best_particle()].fine; }
+const LikelihoodField& ParticleFilter::best_map() const {
+  return particles_[best_particle()].fine;
+}
 
 core::Trajectory ParticleFilter::trajectory() const {
   core::Trajectory out(fed_.size());

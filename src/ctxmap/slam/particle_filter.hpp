@@ -19,7 +19,7 @@ namespace ctxmap::slam {
 
 struct SlamStats {
   int frames = 0;
-  int processed = 0;      // scans integrated (the rest get odometry-composed poses)
+  int processed = 0;  // scans integrated (the rest get odometry-composed poses)
   int resamplings = 0;
   int rejected_matches = 0;  // particle updates where the match was rejected (odometry kept)
   double last_neff = 0.0;
@@ -53,7 +53,8 @@ class ParticleFilter {
   };
 
   void integrate(const LaserFrame& frame, const core::Pose2& odom_delta, bool first);
-  core::Pose2 sample_motion(const core::Pose2& pose, const core::Pose2& delta, core::Rng& rng) const;
+  core::Pose2 sample_motion(const core::Pose2& pose, const core::Pose2& delta,
+                            core::Rng& rng) const;
   void resample_if_needed();
 
   SlamConfig config_;

@@ -11,13 +11,13 @@ namespace {
 struct NormalEquations {
   Eigen::Matrix3d h = Eigen::Matrix3d::Zero();
   Eigen::Vector3d g = Eigen::Vector3d::Zero();
-  double cost = 0.0;     // over all points
-  double sum_r2 = 0.0;   // over the points inside the mapped area
-  int informative = 0;   // points inside the mapped area
+  double cost = 0.0;    // over all points
+  double sum_r2 = 0.0;  // over the points inside the mapped area
+  int informative = 0;  // points inside the mapped area
 };
 
-NormalEquations normal_equations(const LikelihoodField& field, const std::vector<core::Vec2>& points,
-                                 const core::Pose2& pose) {
+NormalEquations normal_equations(const LikelihoodField& field,
+                                 const std::vector<core::Vec2>& points, const core::Pose2& pose) {
   NormalEquations n;
   const double c = std::cos(pose.theta), s = std::sin(pose.theta);
   for (const core::Vec2& p : points) {
@@ -110,7 +110,8 @@ MatchResult match_scan(const LikelihoodField& coarse, const LikelihoodField& fin
     for (double d = 0.0; d <= options.search_angle + 1e-9; d += options.search_step)
       for (double sign : {-1.0, 1.0}) {
         if (d == 0.0 && sign < 0) continue;
-        const core::Pose2 candidate{start.x, start.y, core::normalize_angle(start.theta + sign * d)};
+        const core::Pose2 candidate{start.x, start.y,
+                                    core::normalize_angle(start.theta + sign * d)};
         const double sc = mean_value(coarse, points, candidate);
         if (sc > seed_score) seed_score = sc, seed = candidate;
       }
@@ -134,7 +135,8 @@ MatchResult match_scan(const LikelihoodField& coarse, const LikelihoodField& fin
 double log_likelihood(const LikelihoodField& fine, double field_sigma, double likelihood_sigma,
                       const std::vector<core::Vec2>& points, const core::Pose2& pose) {
   // The field holds exp(-d^2 / 2 s^2), so ln(M) * s^2 / sigma_l^2 = -d^2 / (2 sigma_l^2). Values
-  // below the kernel's reach count as the reach: a point far from the map is unlikely, not impossible.
+  // below the kernel's reach count as the reach: a point far from the map is unlikely, not
+  // impossible.
   constexpr double kFloor = 0.04;  // exp(-d^2/2s^2) at d ~ 2.5 s
   const double scale = (field_sigma * field_sigma) / (likelihood_sigma * likelihood_sigma);
   double l = 0;

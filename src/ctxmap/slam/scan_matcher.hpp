@@ -17,8 +17,8 @@ struct MatchResult {
 };
 
 struct MatchOptions {
-  int iterations = 8;        // Gauss-Newton iterations per level
-  double min_score = 0.25;   // below: rejected
+  int iterations = 8;          // Gauss-Newton iterations per level
+  double min_score = 0.25;     // below: rejected
   double search_angle = 0.15;  // [rad] half width of the heading pre-search on the coarse level
   double search_step = 0.025;  // [rad]
 };

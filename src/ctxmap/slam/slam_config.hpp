@@ -9,27 +9,27 @@ namespace ctxmap::slam {
 
 struct SlamConfig {
   int particles = 30;
-  double resolution = 0.05;         // [m] fine likelihood-field cell
-  int coarse_factor = 4;            // coarse level cell = resolution * coarse_factor
-  double sigma = 0.05;              // [m] endpoint spread of the fine likelihood field
-  double coarse_sigma = 0.15;       // [m] of the coarse level (the scan matcher's capture range)
-  double max_range = 30.0;          // [m] beams longer than this are not used for matching/mapping
-  double min_range = 0.1;           // [m]
-  double linear_update = 0.5;       // [m] process a scan after this much translation...
-  double angular_update = 0.25;     // [rad] ...or this much rotation since the last processed one
-  double match_voxel = 0.1;         // [m] scan points thinned to one per cell of this size for matching
-  double map_voxel = 0.05;          // [m] and for map insertion
-  int iterations = 5;               // Gauss-Newton iterations per level
-  double min_score = 0.25;          // mean field value below which a match is rejected (odometry kept)
-  double srr = 0.1;                 // translation noise from translation
-  double srt = 0.2;                 // rotation noise from translation [rad/m]
-  double str = 0.1;                 // translation noise from rotation [m/rad]
-  double stt = 0.2;                 // rotation noise from rotation
+  double resolution = 0.05;      // [m] fine likelihood-field cell
+  int coarse_factor = 4;         // coarse level cell = resolution * coarse_factor
+  double sigma = 0.05;           // [m] endpoint spread of the fine likelihood field
+  double coarse_sigma = 0.15;    // [m] of the coarse level (the scan matcher's capture range)
+  double max_range = 30.0;       // [m] beams longer than this are not used for matching/mapping
+  double min_range = 0.1;        // [m]
+  double linear_update = 0.5;    // [m] process a scan after this much translation...
+  double angular_update = 0.25;  // [rad] ...or this much rotation since the last processed one
+  double match_voxel = 0.1;  // [m] scan points thinned to one per cell of this size for matching
+  double map_voxel = 0.05;   // [m] and for map insertion
+  int iterations = 5;        // Gauss-Newton iterations per level
+  double min_score = 0.25;   // mean field value below which a match is rejected (odometry kept)
+  double srr = 0.1;          // translation noise from translation
+  double srt = 0.2;          // rotation noise from translation [rad/m]
+  double str = 0.1;          // translation noise from rotation [m/rad]
+  double stt = 0.2;          // rotation noise from rotation
   double likelihood_sigma = 0.075;  // [m] endpoint distance scale of the observation likelihood
-  double likelihood_gain = 3.0;     // weights = exp(l / (gain * particles)): GMapping's obsSigmaGain
+  double likelihood_gain = 3.0;  // weights = exp(l / (gain * particles)): GMapping's obsSigmaGain
   double resample_threshold = 0.5;  // resample when Neff < threshold * particles
   std::uint64_t seed = 1;
-  int threads = 0;                  // 0 = all hardware threads
+  int threads = 0;  // 0 = all hardware threads
 };
 
 template <class V>
@@ -38,7 +38,8 @@ void visit_fields(V& v, SlamConfig& c) {
   v.field("resolution", c.resolution, "fine likelihood-field cell [m]");
   v.field("coarse_factor", c.coarse_factor, "coarse level cell = resolution * coarse_factor");
   v.field("sigma", c.sigma, "endpoint spread of the fine likelihood field [m]");
-  v.field("coarse_sigma", c.coarse_sigma, "endpoint spread of the coarse level [m] (capture range)");
+  v.field("coarse_sigma", c.coarse_sigma,
+          "endpoint spread of the coarse level [m] (capture range)");
   v.field("max_range", c.max_range, "beams longer than this are not used [m]");
   v.field("min_range", c.min_range, "beams shorter than this are not used [m]");
   v.field("linear_update", c.linear_update, "process a scan after this translation [m]");

@@ -1,17 +1,20 @@
 #include "ctxmap/viz/colors.hpp"
 
-#include <opencv2/imgproc.hpp>
-
 #include <cmath>
+#include <opencv2/imgproc.hpp>
 
 namespace ctxmap::viz {
 
 cv::Scalar movability_color(core::Movability m) {
   switch (m) {
-    case core::Movability::kImmovable: return {180, 119, 31};  // blue
-    case core::Movability::kMovable: return {14, 127, 255};    // orange
-    case core::Movability::kMobile: return {40, 39, 214};      // red
-    case core::Movability::kUnknown: break;
+    case core::Movability::kImmovable:
+      return {180, 119, 31};  // blue
+    case core::Movability::kMovable:
+      return {14, 127, 255};  // orange
+    case core::Movability::kMobile:
+      return {40, 39, 214};  // red
+    case core::Movability::kUnknown:
+      break;
   }
   return {150, 150, 150};
 }

@@ -1,9 +1,8 @@
 #include "ctxmap/viz/overview.hpp"
 
-#include <opencv2/imgproc.hpp>
-
 #include <algorithm>
 #include <cmath>
+#include <opencv2/imgproc.hpp>
 
 #include "ctxmap/viz/colors.hpp"
 
@@ -54,7 +53,8 @@ cv::Mat render_overview(const io::Recording& rec, const OverviewOptions& opt) {
                      static_cast<int>(std::lround((hi.y() - p.y()) * s)));
   };
   auto pxf = [&](const Vec2& p) {
-    return cv::Point2f(static_cast<float>((p.x() - lo.x()) * s), static_cast<float>((hi.y() - p.y()) * s));
+    return cv::Point2f(static_cast<float>((p.x() - lo.x()) * s),
+                       static_cast<float>((hi.y() - p.y()) * s));
   };
 
   // A 1 m grid helps read distances.
@@ -83,7 +83,8 @@ cv::Mat render_overview(const io::Recording& rec, const OverviewOptions& opt) {
     if (rec.frames()[i].image.empty()) continue;
     const core::Pose2& p = poses[i];
     const Vec2 tip = p.apply({0.35, 0.0});
-    cv::arrowedLine(img, px(p.translation()), px(tip), cv::Scalar(0, 110, 0), 1, cv::LINE_AA, 0, 0.4);
+    cv::arrowedLine(img, px(p.translation()), px(tip), cv::Scalar(0, 110, 0), 1, cv::LINE_AA, 0,
+                    0.4);
   }
 
   if (gt) {
@@ -99,7 +100,8 @@ cv::Mat render_overview(const io::Recording& rec, const OverviewOptions& opt) {
       at.x = std::clamp(at.x, 3, std::max(3, img.cols - ts.width - 3));
       cv::rectangle(img, at + cv::Point(-2, base), at + cv::Point(ts.width + 2, -ts.height - 2),
                     cv::Scalar(255, 255, 255), cv::FILLED);
-      cv::putText(img, text, at, cv::FONT_HERSHEY_SIMPLEX, scale, cv::Scalar(20, 20, 20), 1, cv::LINE_AA);
+      cv::putText(img, text, at, cv::FONT_HERSHEY_SIMPLEX, scale, cv::Scalar(20, 20, 20), 1,
+                  cv::LINE_AA);
     }
   }
   // Legend in a column of its own, so it never hides part of the map.
@@ -114,14 +116,18 @@ cv::Mat render_overview(const io::Recording& rec, const OverviewOptions& opt) {
   int y = 24;
   for (const auto& [name, m] : legend) {
     cv::rectangle(canvas, cv::Rect(x0, y - 12, 14, 14), movability_color(m), cv::FILLED);
-    cv::putText(canvas, name, cv::Point(x0 + 20, y), cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(20, 20, 20), 1, cv::LINE_AA);
+    cv::putText(canvas, name, cv::Point(x0 + 20, y), cv::FONT_HERSHEY_SIMPLEX, 0.5,
+                cv::Scalar(20, 20, 20), 1, cv::LINE_AA);
     y += 22;
   }
   cv::circle(canvas, cv::Point(x0 + 7, y - 5), 2, cv::Scalar(40, 40, 40), cv::FILLED);
-  cv::putText(canvas, "laser points", cv::Point(x0 + 20, y), cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(20, 20, 20), 1, cv::LINE_AA);
+  cv::putText(canvas, "laser points", cv::Point(x0 + 20, y), cv::FONT_HERSHEY_SIMPLEX, 0.5,
+              cv::Scalar(20, 20, 20), 1, cv::LINE_AA);
   y += 22;
-  cv::line(canvas, cv::Point(x0, y - 5), cv::Point(x0 + 14, y - 5), cv::Scalar(60, 160, 60), 2, cv::LINE_AA);
-  cv::putText(canvas, "route, camera", cv::Point(x0 + 20, y), cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(20, 20, 20), 1, cv::LINE_AA);
+  cv::line(canvas, cv::Point(x0, y - 5), cv::Point(x0 + 14, y - 5), cv::Scalar(60, 160, 60), 2,
+           cv::LINE_AA);
+  cv::putText(canvas, "route, camera", cv::Point(x0 + 20, y), cv::FONT_HERSHEY_SIMPLEX, 0.5,
+              cv::Scalar(20, 20, 20), 1, cv::LINE_AA);
   y += 30;
   cv::putText(canvas, truth ? "poses: ground truth" : "poses: odometry", cv::Point(x0, y),
               cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(60, 60, 60), 1, cv::LINE_AA);
