@@ -12,6 +12,7 @@
 #include "ctxmap/pipeline/slam_stage.hpp"
 #include "ctxmap/slam/input.hpp"
 #include "demo_recording.hpp"
+#include "true_trajectory.hpp"
 
 namespace ctxmap::pipeline {
 namespace {
@@ -20,10 +21,7 @@ namespace fs = std::filesystem;
 
 TEST(PerceptionStage, OracleMasksAndPosesGivePureClusters) {
   const io::Recording rec = io::Recording::open(ctxmap::testing::demo_recording());
-  core::Trajectory poses;
-  for (std::size_t i = 0; i < rec.frames().size(); ++i)
-    poses.push_back(
-        {rec.frames()[i].index, rec.frames()[i].stamp_ns, rec.ground_truth()->poses[i]});
+  const core::Trajectory poses = ctxmap::testing::true_trajectory(rec);
   PerceptionConfig pc;
   pc.segmentation.backend = "oracle";
   std::random_device rd;
@@ -73,10 +71,7 @@ TEST(PerceptionStage, OracleMasksAndPosesGivePureClusters) {
 // less pure.
 TEST(PerceptionStage, MapPointsAddObservationsKeepClustersPure) {
   const io::Recording rec = io::Recording::open(ctxmap::testing::demo_recording());
-  core::Trajectory poses;
-  for (std::size_t i = 0; i < rec.frames().size(); ++i)
-    poses.push_back(
-        {rec.frames()[i].index, rec.frames()[i].stamp_ns, rec.ground_truth()->poses[i]});
+  const core::Trajectory poses = ctxmap::testing::true_trajectory(rec);
   std::random_device rd;
   const fs::path run = fs::temp_directory_path() / ("ctxmap-mappoints-" + std::to_string(rd()));
   SlamStageOptions so;

@@ -15,6 +15,7 @@
 #include "ctxmap/pipeline/perception_stage.hpp"
 #include "demo_recording.hpp"
 #include "reasoning/fake_vlm_server.hpp"
+#include "true_trajectory.hpp"
 
 namespace ctxmap::pipeline {
 namespace {
@@ -27,10 +28,7 @@ using reasoning::testing::FakeVlmServer;
 const fs::path& perception_run() {
   static const fs::path run = [] {
     const io::Recording rec = io::Recording::open(ctxmap::testing::demo_recording());
-    core::Trajectory poses;
-    for (std::size_t i = 0; i < rec.frames().size(); ++i)
-      poses.push_back(
-          {rec.frames()[i].index, rec.frames()[i].stamp_ns, rec.ground_truth()->poses[i]});
+    const core::Trajectory poses = ctxmap::testing::true_trajectory(rec);
     std::random_device rd;
     const fs::path dir = fs::temp_directory_path() / ("ctxmap-reason-base-" + std::to_string(rd()));
     PerceptionConfig pc;

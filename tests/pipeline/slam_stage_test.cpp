@@ -15,6 +15,7 @@
 #include "ctxmap/slam/input.hpp"
 #include "ctxmap/slam/map_export.hpp"
 #include "demo_recording.hpp"
+#include "true_trajectory.hpp"
 
 namespace ctxmap::pipeline {
 namespace {
@@ -34,18 +35,11 @@ struct TempDir {
   fs::path path;
 };
 
-core::Trajectory ground_truth(const io::Recording& rec) {
-  core::Trajectory gt;
-  for (std::size_t i = 0; i < rec.frames().size(); ++i)
-    gt.push_back({rec.frames()[i].index, rec.frames()[i].stamp_ns, rec.ground_truth()->poses[i]});
-  return gt;
-}
-
 TEST(SlamStage, DemoHallMapAgreesWithTheTrueOccupancy) {
   const io::Recording rec = io::Recording::open(ctxmap::testing::demo_recording());
   const auto frames = slam::frames_from_recording(rec);
   SlamStageOptions options;
-  options.ground_truth = ground_truth(rec);
+  options.ground_truth = ctxmap::testing::true_trajectory(rec);
   TempDir out;
   const SlamStageSummary s = run_slam_stage(frames, options, out.path);
   EXPECT_EQ(s.source, "slam");
@@ -90,7 +84,7 @@ TEST(SlamStage, OracleAndPoseFileSkipTheFilter) {
   const io::Recording rec = io::Recording::open(ctxmap::testing::demo_recording());
   const auto frames = slam::frames_from_recording(rec);
   SlamStageOptions options;
-  options.ground_truth = ground_truth(rec);
+  options.ground_truth = ctxmap::testing::true_trajectory(rec);
   options.source = PoseSource::kOracle;
   TempDir a, b;
   EXPECT_EQ(run_slam_stage(frames, options, a.path).source, "oracle");
