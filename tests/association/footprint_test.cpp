@@ -66,5 +66,19 @@ TEST(MakeFootprint, RejectsBadArguments) {
   EXPECT_TRUE(make_footprint({}, 0.05, 1).empty());
 }
 
+// A right triangle of cells (0,0), (4,0), (0,4): its hull holds the 15 cells with x + y <= 4.
+TEST(HullCells, FillsTheHullOfTheCells) {
+  const Footprint corners = {cell_key(0, 0), cell_key(4, 0), cell_key(0, 4)};
+  const Footprint filled = hull_cells(corners);
+  EXPECT_EQ(filled.size(), 15u);
+  for (std::int64_t key : filled) EXPECT_LE(cell_x(key) + cell_y(key), 4);
+  EXPECT_TRUE(std::is_sorted(filled.begin(), filled.end()));
+  // Collinear cells: the segment between the ends; one cell or none: as given.
+  const Footprint line = hull_cells({cell_key(-2, 1), cell_key(1, 1)});
+  EXPECT_EQ(line, (Footprint{cell_key(-2, 1), cell_key(-1, 1), cell_key(0, 1), cell_key(1, 1)}));
+  EXPECT_EQ(hull_cells({cell_key(3, 3)}), (Footprint{cell_key(3, 3)}));
+  EXPECT_TRUE(hull_cells({}).empty());
+}
+
 }  // namespace
 }  // namespace ctxmap::association

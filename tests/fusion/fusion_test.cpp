@@ -147,22 +147,6 @@ TEST(Summaries, RectangleOfPoints) {
   EXPECT_EQ(s[1].footprint_polygon.size(), 3u);
 }
 
-TEST(Summaries, BoxCanonicalYawAndDegenerateSets) {
-  // An axis-aligned 1 (x) by 3 (y) rectangle: yaw folds to 0, size along x first.
-  const auto box = min_area_box({{0, 0}, {1, 0}, {1, 3}, {0, 3}});
-  EXPECT_NEAR(box.yaw, 0.0, 1e-12);
-  EXPECT_NEAR(box.size.x(), 1.0, 1e-12);
-  EXPECT_NEAR(box.size.y(), 3.0, 1e-12);
-  EXPECT_NEAR((box.center - core::Vec2(0.5, 1.5)).norm(), 0.0, 1e-12);
-  const auto one = min_area_box({{2, 2}, {2, 2}});
-  EXPECT_EQ(one.center, core::Vec2(2, 2));
-  EXPECT_EQ(one.size, core::Vec2(0, 0));
-  const auto seg = min_area_box({{0, 0}, {1, 1}, {2, 2}});
-  EXPECT_NEAR(seg.size.norm(), std::sqrt(8.0), 1e-12);
-  EXPECT_EQ(convex_hull({{0, 0}, {1, 1}, {2, 2}}).size(), 2u);
-  EXPECT_TRUE(min_area_box({}).size.isZero());
-}
-
 TEST(ClassColor, StableAndDistinctForTheOntology) {
   EXPECT_EQ(class_color("pallet"), class_color("pallet"));
   const std::vector<std::string> names = {"shelf",

@@ -11,6 +11,7 @@
 
 #include "ctxmap/association/footprint.hpp"
 #include "ctxmap/association/stray_points.hpp"
+#include "ctxmap/core/polygon.hpp"
 
 namespace ctxmap::association {
 namespace {
@@ -137,91 +138,26 @@ void merge_by_overlap(const std::vector<Observation>& observations, const std::v
   }
 }
 
-// Convex hull of integer points, counter-clockwise, collinear points dropped (monotone chain).
-using CellPoint = std::pair<std::int64_t, std::int64_t>;
-std::int64_t cross(const CellPoint& o, const CellPoint& a, const CellPoint& b) {
-  return (a.first - o.first) * (b.second - o.second) - (a.second - o.second) * (b.first - o.first);
-}
-std::vector<CellPoint> convex_hull(std::vector<CellPoint> pts) {
-  std::sort(pts.begin(), pts.end());
-  pts.erase(std::unique(pts.begin(), pts.end()), pts.end());
-  if (pts.size() < 3) return pts;
-  std::vector<CellPoint> hull(2 * pts.size());
-  std::size_t k = 0;
-  for (std::size_t i = 0; i < pts.size(); ++i) {
-    while (k >= 2 && cross(hull[k - 2], hull[k - 1], pts[i]) <= 0) --k;
-    hull[k++] = pts[i];
-  }
-  for (std::size_t i = pts.size() - 1, lower = k + 1; i-- > 0;) {
-    while (k >= lower && cross(hull[k - 2], hull[k - 1], pts[i]) <= 0) --k;
-    hull[k++] = pts[i];
-  }
-  hull.resize(k - 1);
-  return hull;
-}
-
-// Sides of the smallest-area rectangle around a convex polygon (one side lies on a hull edge),
-// shorter first, in the points' units.
-std::pair<double, double> min_area_rectangle(const std::vector<CellPoint>& hull) {
-  if (hull.size() < 2) return {0.0, 0.0};
-  std::pair<double, double> best{0.0, 0.0};
-  double best_area = std::numeric_limits<double>::infinity();
-  for (std::size_t e = 0; e < hull.size(); ++e) {
-    const CellPoint& a = hull[e];
-    const CellPoint& b = hull[(e + 1) % hull.size()];
-    const double dx = static_cast<double>(b.first - a.first),
-                 dy = static_cast<double>(b.second - a.second);
-    const double len = std::hypot(dx, dy);
-    if (len == 0) continue;
-    double u0 = std::numeric_limits<double>::infinity(), u1 = -u0, v0 = u0, v1 = -u0;
-    for (const CellPoint& p : hull) {
-      const double u = (p.first * dx + p.second * dy) / len,
-                   v = (-p.first * dy + p.second * dx) / len;
-      u0 = std::min(u0, u), u1 = std::max(u1, u), v0 = std::min(v0, v), v1 = std::max(v1, v);
-    }
-    if ((u1 - u0) * (v1 - v0) < best_area) {
-      best_area = (u1 - u0) * (v1 - v0);
-      best = std::minmax(u1 - u0, v1 - v0);
-    }
-  }
-  return best;
-}
-
 // True when the union of the two footprints is object-sized and the laser never saw the floor
 // free between them.
 bool free_space_consistent(const Footprint& a, const Footprint& b, const FreeSpaceGrid& grid,
                            const ClusteringConfig& config) {
   const Footprint both = footprint_union(a, b);
-  std::vector<CellPoint> cells;
-  cells.reserve(both.size());
-  for (std::int64_t key : both) cells.emplace_back(cell_x(key), cell_y(key));
-  const std::vector<CellPoint> hull = convex_hull(cells);
+  std::vector<core::Vec2> centres;
+  centres.reserve(both.size());
+  for (std::int64_t key : both) centres.emplace_back(cell_x(key), cell_y(key));
+  const core::Vec2 sides = core::min_area_box(centres).size;
   const double res = config.resolution;
-  const auto [width, length] = min_area_rectangle(hull);
   // + 1: cell centres span one cell less than the cells do.
-  if ((width + 1) * res > config.max_object_width || (length + 1) * res > config.max_object_length)
+  if ((sides.minCoeff() + 1) * res > config.max_object_width ||
+      (sides.maxCoeff() + 1) * res > config.max_object_length)
     return false;
-  std::int64_t x0 = hull.front().first, x1 = x0, y0 = hull.front().second, y1 = y0;
-  for (const auto& [x, y] : hull)
-    x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
   std::size_t inside = 0, free = 0;
-  for (std::int64_t x = x0; x <= x1; ++x)
-    for (std::int64_t y = y0; y <= y1; ++y) {
-      const CellPoint p{x, y};
-      bool in = true;
-      if (hull.size() >= 3) {
-        for (std::size_t e = 0; e < hull.size() && in; ++e)
-          in = cross(hull[e], hull[(e + 1) % hull.size()], p) >= 0;
-      } else if (hull.size() == 2) {
-        in = cross(hull[0], hull[1], p) == 0;  // collinear fragments: the cells between them
-      }
-      if (!in || std::binary_search(both.begin(), both.end(),
-                                    cell_key(static_cast<int>(x), static_cast<int>(y))))
-        continue;
-      ++inside;
-      free += grid.is_free(
-          core::Vec2((static_cast<double>(x) + 0.5) * res, (static_cast<double>(y) + 0.5) * res));
-    }
+  for (std::int64_t key : hull_cells(both)) {
+    if (std::binary_search(both.begin(), both.end(), key)) continue;
+    ++inside;
+    free += grid.is_free(core::Vec2((cell_x(key) + 0.5) * res, (cell_y(key) + 0.5) * res));
+  }
   return static_cast<double>(free) <= config.max_free_fraction * static_cast<double>(inside);
 }
 

@@ -5,6 +5,7 @@
 #include <iterator>
 
 #include "ctxmap/core/error.hpp"
+#include "ctxmap/core/polygon.hpp"
 
 namespace ctxmap::association {
 
@@ -73,6 +74,37 @@ Footprint footprint_union(const Footprint& a, const Footprint& b) {
   Footprint out;
   out.reserve(a.size() + b.size());
   std::set_union(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(out));
+  return out;
+}
+
+Footprint hull_cells(const Footprint& cells) {
+  if (cells.size() < 2) return cells;
+  std::vector<core::Vec2> centres;
+  centres.reserve(cells.size());
+  for (std::int64_t key : cells) centres.emplace_back(cell_x(key), cell_y(key));
+  const std::vector<core::Vec2> hull = core::convex_hull(centres);
+  if (hull.size() < 2) return cells;
+  double x0 = hull[0].x(), x1 = x0, y0 = hull[0].y(), y1 = y0;
+  for (const core::Vec2& p : hull) {
+    x0 = std::min(x0, p.x()), x1 = std::max(x1, p.x());
+    y0 = std::min(y0, p.y()), y1 = std::max(y1, p.y());
+  }
+  // Cell coordinates are integers, so the hull's cross products are exact; the tolerance only
+  // absorbs the hull's own rounding.
+  constexpr double kOnEdge = 1e-9;
+  Footprint out = cells;
+  for (int x = static_cast<int>(x0); x <= static_cast<int>(x1); ++x)
+    for (int y = static_cast<int>(y0); y <= static_cast<int>(y1); ++y) {
+      const core::Vec2 p(x, y);
+      const bool inside =
+          hull.size() >= 3
+              ? core::in_convex_polygon(hull, p, kOnEdge)
+              : std::abs((hull[1].x() - hull[0].x()) * (p.y() - hull[0].y()) -
+                         (hull[1].y() - hull[0].y()) * (p.x() - hull[0].x())) <= kOnEdge;
+      if (inside) out.push_back(cell_key(x, y));
+    }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
   return out;
 }
 

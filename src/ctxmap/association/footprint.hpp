@@ -28,4 +28,10 @@ double footprint_iou(const Footprint& a, const Footprint& b);
 // Sorted, unique union.
 Footprint footprint_union(const Footprint& a, const Footprint& b);
 
+// The cells whose centres lie inside or on the convex hull of the cells' centres, the cells
+// themselves included, sorted and unique: where an object seen as a few faces lies. Cells all on
+// one line give the cells on the segment between its ends; fewer than two cells come back as
+// they are.
+Footprint hull_cells(const Footprint& cells);
+
 }  // namespace ctxmap::association

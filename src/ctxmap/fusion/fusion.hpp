@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "ctxmap/core/geometry.hpp"
+#include "ctxmap/core/polygon.hpp"
 #include "ctxmap/fusion/semantic_map.hpp"
 
 namespace ctxmap::fusion {
@@ -25,13 +26,6 @@ namespace ctxmap::fusion {
 std::vector<SemanticPoint> fuse(const std::vector<core::Vec2>& gm_points,
                                 const std::vector<ObjectLabel>& objects, double resolution,
                                 int tolerance_cells = 1);
-
-// A minimum-area rectangle: size.x() runs along yaw, size.y() across it; yaw in [0, pi/2).
-struct OrientedBox {
-  core::Vec2 center = core::Vec2::Zero();
-  core::Vec2 size = core::Vec2::Zero();
-  double yaw = 0.0;
-};
 
 struct ObjectSummary {
   int instance = 0;
@@ -42,7 +36,7 @@ struct ObjectSummary {
   int points = 0;  // semantic points that took this instance
   core::Vec2 centroid = core::Vec2::Zero();
   std::vector<core::Vec2> footprint_polygon;  // convex hull, counter-clockwise, no repeated vertex
-  OrientedBox box;
+  core::OrientedBox box;
 };
 
 // One summary per object, in the order of `objects`. Objects that got no point are listed with
@@ -50,12 +44,6 @@ struct ObjectSummary {
 std::vector<ObjectSummary> summarize_objects(const std::vector<SemanticPoint>& points,
                                              const std::vector<ObjectLabel>& objects,
                                              double resolution);
-
-// Convex hull (Andrew's monotone chain), counter-clockwise from the lowest-x point, collinear
-// points dropped; fewer than 3 distinct points come back as they are (deduplicated).
-std::vector<core::Vec2> convex_hull(std::vector<core::Vec2> points);
-// Minimum-area rectangle of a point set by rotating calipers over its hull's edges.
-OrientedBox min_area_box(const std::vector<core::Vec2>& points);
 
 // The colour of a class in every output (PLY, figures): a fixed palette indexed by a hash of the
 // name, so a class keeps its colour across runs and maps; unlabeled is grey.

@@ -8,6 +8,7 @@
 #include <sstream>
 #include <unordered_map>
 
+#include "ctxmap/association/footprint.hpp"
 #include "ctxmap/core/error.hpp"
 #include "ctxmap/eval/gt_on_map.hpp"
 #include "ctxmap/eval/semantic_metrics.hpp"
@@ -54,35 +55,6 @@ std::unordered_map<int, Answer> read_answers(const fs::path& path) {
                         {path.string(), line_no, ""});
     }
   }
-  return out;
-}
-
-// The footprint plus every cell whose centre lies inside the convex hull of its cells' centres:
-// the laser sees an object's faces from the keyframes only, the GM holds what all scans hit, and
-// objects are compact, so the parts between the faces seen are the object's too.
-association::Footprint filled(const association::Footprint& cells) {
-  if (cells.size() < 3) return cells;
-  std::vector<core::Vec2> centres;
-  for (auto key : cells) centres.emplace_back(association::cell_x(key), association::cell_y(key));
-  const auto hull = fusion::convex_hull(centres);
-  if (hull.size() < 3) return cells;
-  double x0 = hull[0].x(), x1 = x0, y0 = hull[0].y(), y1 = y0;
-  for (const auto& p : hull)
-    x0 = std::min(x0, p.x()), x1 = std::max(x1, p.x()), y0 = std::min(y0, p.y()),
-    y1 = std::max(y1, p.y());
-  association::Footprint out = cells;
-  for (int x = static_cast<int>(x0); x <= static_cast<int>(x1); ++x)
-    for (int y = static_cast<int>(y0); y <= static_cast<int>(y1); ++y) {
-      bool inside = true;
-      for (std::size_t e = 0; e < hull.size() && inside; ++e) {
-        const core::Vec2& a = hull[e];
-        const core::Vec2& b = hull[(e + 1) % hull.size()];
-        inside = (b.x() - a.x()) * (y - a.y()) - (b.y() - a.y()) * (x - a.x()) >= -1e-9;
-      }
-      if (inside) out.push_back(association::cell_key(x, y));
-    }
-  std::sort(out.begin(), out.end());
-  out.erase(std::unique(out.begin(), out.end()), out.end());
   return out;
 }
 
@@ -157,8 +129,10 @@ FuseStageSummary run_fuse_stage(const FusionStageConfig& config, const fs::path&
     objects.push_back(std::move(o));
   }
   objects = merge_alike(std::move(objects), config.merge_alike_cells);
+  // The laser sees an object's faces from the keyframes only, the GM holds what all scans hit, and
+  // objects are compact, so the parts between the faces seen are the object's too.
   if (config.fill_hull)
-    for (auto& o : objects) o.footprint = filled(o.footprint);
+    for (auto& o : objects) o.footprint = association::hull_cells(o.footprint);
   std::vector<fusion::SemanticPoint> points =
       fusion::fuse(gm, objects, resolution, config.tolerance_cells);
 

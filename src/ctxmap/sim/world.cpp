@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "ctxmap/core/error.hpp"
+#include "ctxmap/core/polygon.hpp"
 #include "ctxmap/sim/prefabs.hpp"
 
 namespace ctxmap::sim {
@@ -143,29 +144,6 @@ void update_aabb(Primitive& p) {
     p.aabb_min = p.aabb_min.cwiseMin(c);
     p.aabb_max = p.aabb_max.cwiseMax(c);
   }
-}
-
-// Andrew's monotone chain; returns the hull counter-clockwise without repeating the first point.
-std::vector<Vec2> convex_hull(std::vector<Vec2> pts) {
-  std::sort(pts.begin(), pts.end(), [](const Vec2& a, const Vec2& b) {
-    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
-  });
-  if (pts.size() < 3) return pts;
-  auto cross = [](const Vec2& o, const Vec2& a, const Vec2& b) {
-    return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
-  };
-  std::vector<Vec2> hull(2 * pts.size());
-  std::size_t k = 0;
-  for (const auto& p : pts) {
-    while (k >= 2 && cross(hull[k - 2], hull[k - 1], p) <= 0) --k;
-    hull[k++] = p;
-  }
-  for (std::size_t i = pts.size() - 1, t = k + 1; i-- > 0;) {
-    while (k >= t && cross(hull[k - 2], hull[k - 1], pts[i]) <= 0) --k;
-    hull[k++] = pts[i];
-  }
-  hull.resize(k - 1);
-  return hull;
 }
 
 // Points on the outline of a primitive's horizontal extent, for footprints.
@@ -344,7 +322,7 @@ void World::add_object(const ObjectSpec& spec, const Iso3& world_from_object,
       hi = hi.cwiseMax(o);
     }
   }
-  info.footprint = convex_hull(outline);
+  info.footprint = core::convex_hull(outline);
   info.box_center = world_from_object * (0.5 * (lo + hi));
   info.box_size = hi - lo;
   objects_.push_back(std::move(info));
