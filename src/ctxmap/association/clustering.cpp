@@ -1,9 +1,7 @@
 #include "ctxmap/association/clustering.hpp"
 
 #include <algorithm>
-#include <cmath>
 #include <cstdint>
-#include <limits>
 #include <map>
 #include <numeric>
 #include <unordered_map>
@@ -143,17 +141,15 @@ void merge_by_overlap(const std::vector<Observation>& observations, const std::v
 bool free_space_consistent(const Footprint& a, const Footprint& b, const FreeSpaceGrid& grid,
                            const ClusteringConfig& config) {
   const Footprint both = footprint_union(a, b);
-  std::vector<core::Vec2> centres;
-  centres.reserve(both.size());
-  for (std::int64_t key : both) centres.emplace_back(cell_x(key), cell_y(key));
-  const core::Vec2 sides = core::min_area_box(centres).size;
+  const std::vector<core::Vec2> hull = cell_hull(both);
+  const core::Vec2 sides = core::min_area_box(hull).size;
   const double res = config.resolution;
   // + 1: cell centres span one cell less than the cells do.
   if ((sides.minCoeff() + 1) * res > config.max_object_width ||
       (sides.maxCoeff() + 1) * res > config.max_object_length)
     return false;
   std::size_t inside = 0, free = 0;
-  for (std::int64_t key : hull_cells(both)) {
+  for (std::int64_t key : hull_cells(both, hull)) {
     if (std::binary_search(both.begin(), both.end(), key)) continue;
     ++inside;
     free += grid.is_free(core::Vec2((cell_x(key) + 0.5) * res, (cell_y(key) + 0.5) * res));

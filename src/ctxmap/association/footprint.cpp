@@ -77,12 +77,18 @@ Footprint footprint_union(const Footprint& a, const Footprint& b) {
   return out;
 }
 
-Footprint hull_cells(const Footprint& cells) {
-  if (cells.size() < 2) return cells;
+std::vector<core::Vec2> cell_hull(const Footprint& cells) {
   std::vector<core::Vec2> centres;
   centres.reserve(cells.size());
   for (std::int64_t key : cells) centres.emplace_back(cell_x(key), cell_y(key));
-  const std::vector<core::Vec2> hull = core::convex_hull(centres);
+  return core::convex_hull(std::move(centres));
+}
+
+Footprint hull_cells(const Footprint& cells) {
+  return cells.size() < 2 ? cells : hull_cells(cells, cell_hull(cells));
+}
+
+Footprint hull_cells(const Footprint& cells, const std::vector<core::Vec2>& hull) {
   if (hull.size() < 2) return cells;
   double x0 = hull[0].x(), x1 = x0, y0 = hull[0].y(), y1 = y0;
   for (const core::Vec2& p : hull) {

@@ -28,10 +28,14 @@ double footprint_iou(const Footprint& a, const Footprint& b);
 // Sorted, unique union.
 Footprint footprint_union(const Footprint& a, const Footprint& b);
 
+// The convex hull of the cells' centres, in cell units (cell (x, y) is the point (x, y)).
+std::vector<core::Vec2> cell_hull(const Footprint& cells);
+
 // The cells whose centres lie inside or on the convex hull of the cells' centres, the cells
 // themselves included, sorted and unique: where an object seen as a few faces lies. Cells all on
 // one line give the cells on the segment between its ends; fewer than two cells come back as
-// they are.
+// they are. `hull`, when the caller has it already, is cell_hull(cells).
 Footprint hull_cells(const Footprint& cells);
+Footprint hull_cells(const Footprint& cells, const std::vector<core::Vec2>& hull);
 
 }  // namespace ctxmap::association

@@ -1,26 +1,13 @@
 #include "ctxmap/perception/see_over.hpp"
 
 #include <algorithm>
-#include <cmath>
-#include <cstdint>
 #include <limits>
 
 namespace ctxmap::perception {
-namespace {
-
-bool in_mask(const Mask& mask, const core::Vec2& pixel) {
-  // The pixel holding (u, v) as CameraModel::contains rounds it.
-  const int u = static_cast<int>(std::floor(pixel.x() + 0.5));
-  const int v = static_cast<int>(std::floor(pixel.y() + 0.5));
-  const cv::Mat& bm = mask.bitmap;
-  return u >= 0 && v >= 0 && u < bm.cols && v < bm.rows && bm.at<std::uint8_t>(v, u) != 0;
-}
-
-}  // namespace
 
 int mask_at(const std::vector<Mask>& masks, const core::Vec2& pixel) {
   for (std::size_t m = 0; m < masks.size(); ++m)
-    if (in_mask(masks[m], pixel)) return static_cast<int>(m);
+    if (mask_holds(masks[m], pixel)) return static_cast<int>(m);
   return -1;
 }
 
@@ -34,7 +21,7 @@ void see_over_occluders(std::vector<ProjectedPoint>& projected, const std::vecto
   for (const ProjectedPoint& p : projected) {
     if (!p.kept) continue;
     for (std::size_t m = 0; m < masks.size(); ++m)
-      if (in_mask(masks[m], p.pixel)) {
+      if (mask_holds(masks[m], p.pixel)) {
         nearest[m] = std::min(nearest[m], p.depth);
         farthest[m] = std::max(farthest[m], p.depth);
       }
@@ -49,7 +36,7 @@ void see_over_occluders(std::vector<ProjectedPoint>& projected, const std::vecto
     const core::Vec2& pb = projected[static_cast<std::size_t>(b)].pixel;
     if (mask_at(masks, pa) < 0 || mask_at(masks, pb) < 0) continue;
     for (std::size_t m = 0; m < masks.size(); ++m)
-      if (in_mask(masks[m], p.pixel) && !in_mask(masks[m], pa) && !in_mask(masks[m], pb) &&
+      if (mask_holds(masks[m], p.pixel) && !mask_holds(masks[m], pa) && !mask_holds(masks[m], pb) &&
           p.depth >= nearest[m] - depth_margin && p.depth <= farthest[m] + depth_margin) {
         reprieved.push_back(i);
         break;

@@ -5,7 +5,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cmath>
 #include <map>
 #include <nlohmann/json.hpp>
 
@@ -211,14 +210,11 @@ SegmentStageSummary run_segment_stage(const io::Recording& rec, const core::Traj
     std::string csv = "laser,beam,u,v,depth,kept,mask\n";
     for (const auto& p : projected) {
       if (p.point.laser < 0 && !p.kept) continue;  // a map point the camera does not see
-      // The pixel holding (u, v) as CameraModel::contains rounds it (lround would take -0.5 to -1).
-      const int u = static_cast<int>(std::floor(p.pixel.x() + 0.5)),
-                v = static_cast<int>(std::floor(p.pixel.y() + 0.5));
       int first_mask = -1;
       if (p.kept) {
         for (std::size_t m = 0; m < obs.size(); ++m) {
-          const cv::Mat& bm = masks.masks[m].bitmap;
-          if (bm.cols != image.cols || bm.rows != image.rows || bm.at<std::uint8_t>(v, u) == 0)
+          const perception::Mask& mask = masks.masks[m];
+          if (mask.bitmap.size() != image.size() || !perception::mask_holds(mask, p.pixel))
             continue;
           if (first_mask < 0) first_mask = static_cast<int>(m);
           obs[m].points.push_back(
