@@ -51,7 +51,9 @@ void register_perception(CLI::App& app) {
   auto* seg = app.add_subcommand(
       "segment", "Keyframes, instance masks, laser points projected into the images, observations");
   seg->add_option("--recording", args->recording, "recording directory")->required();
-  seg->add_option("--run", args->run, "run directory (reads poses.csv, writes the stage's files)")
+  seg->add_option(
+         "--run", args->run,
+         "run directory (reads poses.csv and, when there, gm_points.csv; writes the stage's files)")
       ->required();
   seg->add_option("--config", args->config, "pipeline configuration (section perception)");
   seg->add_flag("--oracle-poses", args->oracle_poses, "use the recording's ground-truth poses");
