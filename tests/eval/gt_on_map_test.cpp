@@ -112,6 +112,38 @@ TEST(GroundTruthLabels, OverlapsGoToTheDeepestOrNearestObject) {
   EXPECT_EQ(labels[4].instance, 3);
 }
 
+TEST(GroundTruthLabels, BeamHitsSettleOverlaps) {
+  io::GroundTruth gt;
+  // A forklift's hull (1) holds its load (2) on x in [1, 2]; 3 stands alone.
+  gt.objects = {square(1, "forklift", 0, 0, 2, 2), square(2, "pallet", 1, 0, 2, 2),
+                square(3, "box", 10, 0, 11, 1)};
+  const std::vector<core::Vec2> pts = {
+      {1.2, 1.0},   // deeper in 1; two hits of 2, one of 1 nearby -> 2
+      {1.5, 0.5},   // as deep in both (lower id: 1); one hit of each -> 1
+      {1.8, 1.8},   // as deep in both; only a hit of 3 nearby, no candidate's -> 1
+      {10.5, 0.5},  // one footprint: hits of 2 nearby do not matter -> 3
+      {1.1, 1.5},   // deeper in 1; hit of 2 just beyond the radius -> 1
+  };
+  // The map frame is shifted by (1, 0): hits are in world coordinates and must move with it.
+  const core::Pose2 map_from_world{1.0, 0.0, 0.0};
+  std::vector<core::Vec2> map_pts;
+  for (const auto& p : pts) map_pts.push_back(map_from_world.apply(p));
+  const std::vector<BeamHit> hits = {
+      {{1.21, 1.0}, 2},  {{1.2, 1.03}, 2},  {{1.19, 0.99}, 1},  // around point 0
+      {{1.5, 0.52}, 1},  {{1.48, 0.5}, 2},                      // around point 1
+      {{1.8, 1.79}, 3},                                         // around point 2
+      {{10.5, 0.51}, 2}, {{10.49, 0.5}, 2},                     // around point 3
+      {{1.1, 1.56}, 2},                                         // 0.06 from point 4
+  };
+  const auto labels = ground_truth_labels(map_pts, gt, map_from_world, 0.10, hits, 0.05);
+  EXPECT_EQ(labels[0].instance, 2);
+  EXPECT_EQ(labels[1].instance, 1);
+  EXPECT_EQ(labels[2].instance, 1);
+  EXPECT_EQ(labels[3].instance, 3);
+  EXPECT_EQ(labels[4].instance, 1);
+  EXPECT_THROW(ground_truth_labels(map_pts, gt, map_from_world, 0.10, hits, 0.0), core::Error);
+}
+
 TEST(GroundTruthLabels, ObjectsWithoutFootprintUseTheirBox) {
   io::GroundTruth gt;
   io::GtObject o;

@@ -9,6 +9,7 @@
 #include <random>
 
 #include "ctxmap/perception/mask_io.hpp"
+#include "ctxmap/pipeline/ground_truth.hpp"
 #include "ctxmap/pipeline/slam_stage.hpp"
 #include "ctxmap/slam/input.hpp"
 #include "demo_recording.hpp"
@@ -94,6 +95,38 @@ TEST(PerceptionStage, MapPointsAddObservationsKeepClustersPure) {
   // Measured 20 of 21 against 21: more points per mask let one small instance's observations join
   // its neighbour's; more than one would be a regression.
   EXPECT_GE(map_metrics.instances_recovered, scan_metrics.instances_recovered - 1);
+  fs::remove_all(run);
+}
+
+// Masks that bleed past an object's edge cover the wall behind it, and the map's wall points
+// would join the object; the mask's reach down the image shows the object standing in front of
+// them. Built-in segmenter, true poses; measured 2026-12-15: wall points 1973 -> 1596, object
+// points 21609 -> 21309.
+TEST(PerceptionStage, PointsBehindAMasksObjectDoNotJoinIt) {
+  const io::Recording rec = io::Recording::open(ctxmap::testing::demo_recording());
+  const core::Trajectory poses = ctxmap::testing::true_trajectory(rec);
+  std::random_device rd;
+  const fs::path run = fs::temp_directory_path() / ("ctxmap-reach-" + std::to_string(rd()));
+  SlamStageOptions so;
+  so.source = PoseSource::kOracle;
+  so.ground_truth = poses;
+  run_slam_stage(slam::frames_from_recording(rec), so, run);
+  auto void_and_object_points = [&](double margin) {
+    PerceptionConfig pc;
+    pc.behind_object_margin = margin;
+    run_segment_stage(rec, poses, pc, run);
+    std::vector<core::Vec2> points;
+    for (const auto& o : read_observations(run / "observations.json"))
+      points.insert(points.end(), o.points.begin(), o.points.end());
+    std::size_t walls = 0;
+    for (const auto& l : label_map_points(rec, poses, points)) walls += l.void_point ? 1 : 0;
+    return std::pair(walls, points.size() - walls);
+  };
+  const auto [walls_before, objects_before] = void_and_object_points(0.0);
+  const auto [walls_after, objects_after] =
+      void_and_object_points(PerceptionConfig{}.behind_object_margin);
+  EXPECT_LT(walls_after, walls_before * 17 / 20);
+  EXPECT_GT(objects_after, objects_before * 97 / 100);
   fs::remove_all(run);
 }
 

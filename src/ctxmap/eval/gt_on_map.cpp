@@ -86,9 +86,12 @@ std::int64_t key(std::int64_t cx, std::int64_t cy) {
 
 std::vector<GtPointLabel> ground_truth_labels(const std::vector<core::Vec2>& map_points,
                                               const io::GroundTruth& gt,
-                                              const core::Pose2& map_from_world,
-                                              double tolerance_m) {
+                                              const core::Pose2& map_from_world, double tolerance_m,
+                                              const std::vector<BeamHit>& hits,
+                                              double hit_radius_m) {
   if (!(tolerance_m >= 0.0)) throw core::Error("ground truth on the map: negative tolerance");
+  if (!hits.empty() && !(hit_radius_m > 0.0))
+    throw core::Error("ground truth on the map: beam hit radius must be positive");
   std::vector<Shape> shapes;
   double largest = 0.0;
   for (const auto& o : gt.objects) {
@@ -120,6 +123,34 @@ std::vector<GtPointLabel> ground_truth_labels(const std::vector<core::Vec2>& map
       for (auto cy = y0; cy <= y1; ++cy) grid[key(cx, cy)].push_back(static_cast<int>(k));
   }
 
+  // Beam endpoints in the map frame, bucketed by hit_radius_m: a point looks at the 3 x 3 cells
+  // around its own.
+  std::unordered_map<std::int64_t, std::vector<std::size_t>> hit_grid;
+  std::vector<core::Vec2> hit_map(hits.size());
+  const auto hit_cell = [&](const core::Vec2& q) {
+    return std::pair{static_cast<std::int64_t>(std::floor(q.x() / hit_radius_m)),
+                     static_cast<std::int64_t>(std::floor(q.y() / hit_radius_m))};
+  };
+  for (std::size_t h = 0; h < hits.size(); ++h) {
+    hit_map[h] = map_from_world.apply(hits[h].p_world);
+    if (!hit_map[h].allFinite()) continue;
+    const auto [cx, cy] = hit_cell(hit_map[h]);
+    hit_grid[key(cx, cy)].push_back(h);
+  }
+  const auto hits_near = [&](const core::Vec2& p, int instance) {
+    int n = 0;
+    const auto [cx, cy] = hit_cell(p);
+    for (std::int64_t dx = -1; dx <= 1; ++dx)
+      for (std::int64_t dy = -1; dy <= 1; ++dy) {
+        const auto it = hit_grid.find(key(cx + dx, cy + dy));
+        if (it == hit_grid.end()) continue;
+        for (std::size_t h : it->second)
+          if (hits[h].instance == instance && (hit_map[h] - p).norm() <= hit_radius_m) ++n;
+      }
+    return n;
+  };
+
+  std::vector<const Shape*> candidates;
   std::vector<GtPointLabel> labels(map_points.size());
   for (std::size_t i = 0; i < map_points.size(); ++i) {
     const core::Vec2& p = map_points[i];
@@ -129,17 +160,31 @@ std::vector<GtPointLabel> ground_truth_labels(const std::vector<core::Vec2>& map
     if (it == grid.end()) continue;
     const Shape* best = nullptr;
     double best_d = std::numeric_limits<double>::infinity();
+    candidates.clear();
     for (int k : it->second) {
       const Shape& s = shapes[static_cast<std::size_t>(k)];
       if ((p.array() < s.lo.array()).any() || (p.array() > s.hi.array()).any()) continue;
       const double d = signed_distance(p, s.polygon);
       if (d > tolerance_m) continue;
+      candidates.push_back(&s);
       if (d < best_d || (d == best_d && best && s.object->id < best->object->id)) {
         best = &s;
         best_d = d;
       }
     }
     if (!best) continue;
+    if (candidates.size() > 1 && !hit_grid.empty()) {
+      const Shape* geometric = best;
+      int most = 0;
+      for (const Shape* s : candidates) {
+        const int n = hits_near(p, s->object->id);
+        // On a tie the geometric choice stands.
+        if (n > most || (n == most && n > 0 && s == geometric)) {
+          most = n;
+          best = s;
+        }
+      }
+    }
     labels[i] = {false, best->object->id, best->object->class_name, best->object->movability};
   }
   return labels;

@@ -37,13 +37,25 @@ core::Pose2 map_from_world(const core::Trajectory& estimate_map,
 // side, so points up to tolerance_m outside a footprint still belong to it. 0.10 m covers the demo
 // hall's noise (a few cm) while staying below the gap between neighbouring objects.
 //
-// Overlaps (a pallet on its pallet jack, two objects closer than twice the tolerance): the object
-// the point lies deepest inside wins, or, for points outside all candidates, the nearest one; on an
-// exact tie the lower id. Objects without a footprint use their ground-truth box projected to the
-// floor; objects with neither are never assigned.
+// Overlaps (a pallet on its pallet jack, a load on a forklift's forks, two objects closer than
+// twice the tolerance): where the recording says what the laser hit (`hits`), the candidate object
+// most beams ending within hit_radius_m of the point hit wins. Footprints alone cannot tell there:
+// a carrier's footprint is the hull of forks, mast and body and holds its load, while the laser
+// sees the load there and, through the gaps between a pallet's blocks, the carrier under it.
+// Without hits near the point, the object the point lies deepest inside wins, or, for points
+// outside all candidates, the nearest one; on an exact tie the lower id. Objects without a
+// footprint use their ground-truth box projected to the floor; objects with neither are never
+// assigned.
+struct BeamHit {
+  core::Vec2 p_world;  // beam endpoint
+  int instance = 0;    // GtObject::id of the object the beam hit
+};
+
 std::vector<GtPointLabel> ground_truth_labels(const std::vector<core::Vec2>& map_points,
                                               const io::GroundTruth& gt,
                                               const core::Pose2& map_from_world,
-                                              double tolerance_m = 0.10);
+                                              double tolerance_m = 0.10,
+                                              const std::vector<BeamHit>& hits = {},
+                                              double hit_radius_m = 0.05);
 
 }  // namespace ctxmap::eval

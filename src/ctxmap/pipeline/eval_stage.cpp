@@ -10,6 +10,7 @@
 #include "ctxmap/io/atomic_write.hpp"
 #include "ctxmap/io/map_server.hpp"
 #include "ctxmap/io/poses_csv.hpp"
+#include "ctxmap/pipeline/ground_truth.hpp"
 #include "ctxmap/viz/map_figure.hpp"
 #include "ctxmap/viz/semantic_figure.hpp"
 
@@ -32,8 +33,7 @@ EvalStageSummary run_eval_stage(const io::Recording& rec, const EvalStageConfig&
   points.reserve(predicted.size());
   for (const auto& p : predicted) points.push_back(p.p);
   const core::Trajectory est = io::read_trajectory(run / "poses.csv");
-  const auto truth = eval::ground_truth_labels(points, *gt, eval::map_from_world(est, gt->poses),
-                                               config.tolerance_m);
+  const auto truth = label_map_points(rec, est, points, config.tolerance_m);
   const eval::SemanticMetrics m = eval::evaluate_semantic_map(predicted, truth, gt->objects);
   io::write_file_atomic(run / "metrics.json", eval::to_json(m).dump(2) + "\n");
   io::write_file_atomic(run / "metrics.md", eval::to_markdown(m));

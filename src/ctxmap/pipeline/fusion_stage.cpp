@@ -17,6 +17,7 @@
 #include "ctxmap/io/atomic_write.hpp"
 #include "ctxmap/io/map_server.hpp"
 #include "ctxmap/io/poses_csv.hpp"
+#include "ctxmap/pipeline/ground_truth.hpp"
 #include "ctxmap/pipeline/perception_stage.hpp"
 #include "ctxmap/slam/map_export.hpp"
 #include "ctxmap/viz/map_figure.hpp"
@@ -141,8 +142,7 @@ FuseStageSummary run_fuse_stage(const FusionStageConfig& config, const fs::path&
     if (!gt || gt->poses.empty())
       throw core::Error("oracle fusion needs ground truth", {oracle->dir().string(), 0, ""});
     const core::Trajectory est = io::read_trajectory(run / "poses.csv");
-    const auto labels = eval::ground_truth_labels(gm, *gt, eval::map_from_world(est, gt->poses),
-                                                  config.oracle_tolerance_m);
+    const auto labels = label_map_points(*oracle, est, gm, config.oracle_tolerance_m);
     // Attributes for each true instance: the predicted object holding most of its points.
     std::map<int, std::map<int, int>> votes;
     for (std::size_t i = 0; i < points.size(); ++i)

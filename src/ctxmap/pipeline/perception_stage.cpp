@@ -12,7 +12,6 @@
 #include "ctxmap/association/stray_points.hpp"
 #include "ctxmap/core/error.hpp"
 #include "ctxmap/core/progress.hpp"
-#include "ctxmap/eval/gt_on_map.hpp"
 #include "ctxmap/io/atomic_write.hpp"
 #include "ctxmap/io/map_server.hpp"
 #include "ctxmap/io/poses_csv.hpp"
@@ -20,7 +19,9 @@
 #include "ctxmap/perception/laser_points.hpp"
 #include "ctxmap/perception/mask_io.hpp"
 #include "ctxmap/perception/mask_quality.hpp"
+#include "ctxmap/perception/mask_reach.hpp"
 #include "ctxmap/perception/see_over.hpp"
+#include "ctxmap/pipeline/ground_truth.hpp"
 #include "ctxmap/slam/map_export.hpp"
 
 namespace ctxmap::pipeline {
@@ -70,7 +71,7 @@ std::vector<MapPoint> labelled_map_points(const io::Recording& rec, const core::
   }
   const auto& gt = rec.ground_truth();
   if (gt && gt->poses.size() == poses.size() && !poses.empty()) {
-    const auto labels = eval::ground_truth_labels(xy, *gt, eval::map_from_world(poses, gt->poses));
+    const auto labels = label_map_points(rec, poses, xy);
     for (std::size_t i = 0; i < out.size(); ++i)
       out[i].gt_instance = labels[i].void_point ? 0 : labels[i].instance;
   }
@@ -201,6 +202,15 @@ SegmentStageSummary run_segment_stage(const io::Recording& rec, const core::Traj
       r.before = perception::correspondence_accuracy(scan, gt, calib.camera, false);
       r.after = perception::correspondence_accuracy(scan, gt, calib.camera, true);
     }
+    // A mask holds a point only when its object does not stand in front of it (mask_reach.hpp).
+    const perception::MaskReachTest reach{config.behind_object_margin, 1};
+    std::vector<std::vector<int>> mask_bottoms;
+    if (config.behind_object_margin > 0.0)
+      for (const auto& mask : masks.masks) mask_bottoms.push_back(perception::lowest_rows(mask));
+    const auto mask_sees = [&](std::size_t m, const perception::ProjectedPoint& p) {
+      return mask_bottoms.empty() ||
+             !perception::object_stands_in_front(mask_bottoms[m], p.point.p_base, calib, reach);
+    };
     // Each kept point joins the masks holding its pixel; a mask's points, in the map frame through
     // the frame's pose, are its observation.
     const core::Vec2 viewpoint =
@@ -216,6 +226,7 @@ SegmentStageSummary run_segment_stage(const io::Recording& rec, const core::Traj
           const perception::Mask& mask = masks.masks[m];
           if (mask.bitmap.size() != image.size() || !perception::mask_holds(mask, p.pixel))
             continue;
+          if (!mask_sees(m, p)) continue;
           if (first_mask < 0) first_mask = static_cast<int>(m);
           obs[m].points.push_back(
               p.point.laser < 0 ? map_points[static_cast<std::size_t>(p.point.beam)].p

@@ -34,6 +34,7 @@ struct PerceptionConfig {
   bool map_points = true;
   double map_points_range = 10.0;
   bool see_over_occluders = true;
+  double behind_object_margin = 1.5;
 };
 
 template <class V>
@@ -55,6 +56,11 @@ void visit_fields(V& v, PerceptionConfig& c) {
           "of the hiding surface lies in and its depth lies within depth_margin of what that mask "
           "sees directly: the image shows another object than the occluder there, at the point's "
           "depth, so the camera looks over a low object (a box, a pallet) at it");
+  v.field("behind_object_margin", c.behind_object_margin,
+          "[m] a point does not join a mask whose object stands more than this in front of it: "
+          "the mask reaches lower in the image, in the point's column, than the floor this far in "
+          "front of the point (a wall seen past a mask's edge, the part of a pallet jack hidden "
+          "under its load); <= 0 disables the test");
 }
 
 struct AssociationConfig {

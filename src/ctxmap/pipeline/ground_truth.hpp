@@ -1,0 +1,26 @@
+#pragma once
+// The recording's ground truth on a run's map points, for the stages that need it (the segment
+// stage's map points, oracle fusion, eval): one place that gathers what the laser hit and labels
+// the points with it.
+
+#include <vector>
+
+#include "ctxmap/core/geometry.hpp"
+#include "ctxmap/core/trajectory.hpp"
+#include "ctxmap/eval/gt_on_map.hpp"
+#include "ctxmap/io/recording.hpp"
+
+namespace ctxmap::pipeline {
+
+// Every beam endpoint of the recording that hit an object (gt beam id > 0), placed in the world
+// with the true poses; empty when the recording has no beam ids or no true poses.
+std::vector<eval::BeamHit> beam_hits(const io::Recording& rec);
+
+// eval::ground_truth_labels for map points in the frame of `estimate` (the run's poses, one per
+// recording frame), with the recording's beam hits settling overlapping footprints.
+std::vector<eval::GtPointLabel> label_map_points(const io::Recording& rec,
+                                                 const core::Trajectory& estimate,
+                                                 const std::vector<core::Vec2>& points,
+                                                 double tolerance_m = 0.10);
+
+}  // namespace ctxmap::pipeline
