@@ -172,6 +172,19 @@ TEST(StrayPoints, DropsSmallAndFarGroups) {
   EXPECT_EQ(drop_stray_points(pts, 0.0, 0.3, 4.0).size(), pts.size());
 }
 
+TEST(StrayPoints, GroupsLinkedByShortSteps) {
+  // A chain of steps of 0.25 m is one group however long; a 0.35 m step starts another.
+  const std::vector<core::Vec2> pts = {{0.0, 0.0}, {5.0, 0.0},  {0.25, 0.0}, {NAN, 0.0},
+                                       {0.5, 0.0}, {5.35, 0.0}, {0.5, 0.25}};
+  const auto groups = point_groups(pts, 0.3);
+  ASSERT_EQ(groups.size(), 3u);
+  EXPECT_EQ(groups[0], (std::vector<std::size_t>{0, 2, 4, 6}));
+  EXPECT_EQ(groups[1], (std::vector<std::size_t>{1}));
+  EXPECT_EQ(groups[2], (std::vector<std::size_t>{5}));
+  EXPECT_EQ(point_groups(pts, 0.4).size(), 2u);
+  EXPECT_TRUE(point_groups({}, 0.3).empty());
+}
+
 TEST(MakeRegion, CellsBehindPointsAlongTheRay) {
   const std::vector<core::Vec2> pts = {{0.5, 0.5}};
   const Footprint fp = make_footprint(pts, 1.0, 0);

@@ -6,7 +6,9 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <random>
+#include <set>
 
 #include "ctxmap/perception/mask_io.hpp"
 #include "ctxmap/pipeline/ground_truth.hpp"
@@ -114,6 +116,7 @@ TEST(PerceptionStage, PointsBehindAMasksObjectDoNotJoinIt) {
   auto void_and_object_points = [&](double margin) {
     PerceptionConfig pc;
     pc.behind_object_margin = margin;
+    pc.split_masks = "off";  // pieces would put the wall points into observations of their own
     run_segment_stage(rec, poses, pc, run);
     std::vector<core::Vec2> points;
     for (const auto& o : read_observations(run / "observations.json"))
@@ -130,6 +133,69 @@ TEST(PerceptionStage, PointsBehindAMasksObjectDoNotJoinIt) {
   fs::remove_all(run);
 }
 
+// A mask whose points fall apart in the map becomes pieces: observations of the same mask, each
+// a group no step of split_gap links to the others, each naming the columns its points land in;
+// with pieces, fewer observations mix ground-truth instances.
+TEST(PerceptionStage, MasksWhosePointsFallApartArePieces) {
+  const io::Recording rec = io::Recording::open(ctxmap::testing::demo_recording());
+  const core::Trajectory poses = ctxmap::testing::true_trajectory(rec);
+  std::random_device rd;
+  const fs::path run = fs::temp_directory_path() / ("ctxmap-pieces-" + std::to_string(rd()));
+  SlamStageOptions so;
+  so.source = PoseSource::kOracle;
+  so.ground_truth = poses;
+  run_slam_stage(slam::frames_from_recording(rec), so, run);
+  // Observations mixing two instances (by the ground truth of their points).
+  auto mixed_observations = [&](bool split) {
+    PerceptionConfig pc;
+    pc.split_masks = split ? "on" : "off";
+    run_segment_stage(rec, poses, pc, run);
+    const auto obs = read_observations(run / "observations.json");
+    std::vector<core::Vec2> points;  // all at once: labelling reads every scan's beam ids
+    for (const auto& o : obs) points.insert(points.end(), o.points.begin(), o.points.end());
+    const auto labels = label_map_points(rec, poses, points);
+    int mixed = 0;
+    std::size_t next = 0;
+    for (const auto& o : obs) {
+      std::set<int> instances;
+      for (std::size_t i = 0; i < o.points.size(); ++i, ++next)
+        if (!labels[next].void_point) instances.insert(labels[next].instance);
+      mixed += instances.size() > 1 ? 1 : 0;
+    }
+    return std::pair(mixed, obs);
+  };
+  const auto [mixed_whole, whole] = mixed_observations(false);
+  const double gap = PerceptionConfig{}.split_gap;
+  const auto [mixed_pieces, pieces] = mixed_observations(true);
+  EXPECT_TRUE(splits_masks(PerceptionConfig{}));  // the built-in segmenter
+  PerceptionConfig oracle_masks;
+  oracle_masks.segmentation.backend = "oracle";
+  EXPECT_FALSE(splits_masks(oracle_masks));
+  EXPECT_LT(mixed_pieces, mixed_whole);
+  for (const auto& o : whole) EXPECT_EQ(o.columns[0], -1);
+  std::map<std::pair<int, int>, std::vector<const association::Observation*>> by_mask;
+  for (const auto& o : pieces) by_mask[{o.frame, o.mask}].push_back(&o);
+  int split_masks = 0;
+  for (const auto& [key, list] : by_mask) {
+    if (list.size() < 2) {
+      EXPECT_EQ(list.front()->columns[0], -1);
+      continue;
+    }
+    ++split_masks;
+    for (const auto* a : list) {
+      EXPECT_GE(a->columns[0], 0);
+      EXPECT_LE(a->columns[0], a->columns[1]);
+      EXPECT_LT(a->columns[1], rec.calibration().camera.width);
+      for (const auto* b : list)
+        if (a != b)
+          for (const auto& p : a->points)
+            for (const auto& q : b->points) ASSERT_GT((p - q).norm(), gap);
+    }
+  }
+  EXPECT_GT(split_masks, 10);
+  fs::remove_all(run);
+}
+
 TEST(PerceptionStage, MalformedObservationsNameTheFile) {
   std::random_device rd;
   const fs::path run = fs::temp_directory_path() / ("ctxmap-obs-" + std::to_string(rd()));
@@ -142,6 +208,34 @@ TEST(PerceptionStage, MalformedObservationsNameTheFile) {
     ADD_FAILURE() << "no error";
   } catch (const core::Error& e) {
     EXPECT_NE(std::string(e.what()).find("observations.json"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("observations[0]"), std::string::npos) << e.what();
+  }
+  fs::remove_all(run);
+}
+
+TEST(PerceptionStage, ObservationPiecesRoundTripAndBadColumnsAreNamed) {
+  std::random_device rd;
+  const fs::path run = fs::temp_directory_path() / ("ctxmap-obs-" + std::to_string(rd()));
+  fs::create_directories(run);
+  association::Observation whole, piece;
+  whole.points = {{1.0, 2.0}};
+  piece.id = 1;
+  piece.columns = {40, 90};
+  piece.points = {{3.0, 4.0}};
+  write_observations(run / "observations.json", {whole, piece});
+  const auto back = read_observations(run / "observations.json");
+  ASSERT_EQ(back.size(), 2u);
+  EXPECT_EQ(back[0].columns, (std::array<int, 2>{-1, -1}));
+  EXPECT_EQ(back[1].columns, (std::array<int, 2>{40, 90}));
+  std::ofstream(run / "observations.json")
+      << "{\"format\": \"ctxmap-observations\", \"format_version\": 3, \"observations\": "
+         "[{\"id\": 0, \"frame\": 0, \"mask\": 0, \"gt_instance\": -1, \"columns\": [9, 3], "
+         "\"points\": []}]}";
+  try {
+    read_observations(run / "observations.json");
+    ADD_FAILURE() << "no error";
+  } catch (const core::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("columns"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("observations[0]"), std::string::npos) << e.what();
   }
   fs::remove_all(run);

@@ -2,16 +2,19 @@
 // against the loopback fake VLM server: every scripted fault, both protocols, the cache, the key.
 #include "ctxmap/pipeline/reasoning_stage.hpp"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <opencv2/imgcodecs.hpp>
 #include <random>
 #include <sstream>
 
 #include "ctxmap/io/atomic_write.hpp"
+#include "ctxmap/perception/mask_io.hpp"
 #include "ctxmap/pipeline/perception_stage.hpp"
 #include "demo_recording.hpp"
 #include "reasoning/fake_vlm_server.hpp"
@@ -190,6 +193,66 @@ TEST(ReasoningStage, GeminiRouteAndSingleView) {
   for (const auto& q : server.requests()) EXPECT_EQ(q.images, 1);
   EXPECT_TRUE(server.violations().empty()) << server.violations().front();
   ::unsetenv("CTXMAP_TEST_GEMINI_KEY");
+}
+
+// Green pixels (the mask's fill and outline) in the full-frame half of each view sent.
+std::vector<int> green_pixels_per_request(const FakeVlmServer& server) {
+  std::vector<int> out;
+  for (const auto& q : server.requests()) {
+    int green = 0;
+    for (const auto& part : q.body["messages"][0]["content"]) {
+      if (part.value("type", "") != "image_url") continue;
+      const std::string url = part["image_url"]["url"];
+      const auto bytes = reasoning::testing::base64_decode(url.substr(url.find(',') + 1));
+      const std::vector<std::uint8_t> buf(bytes->begin(), bytes->end());
+      const cv::Mat img = cv::imdecode(buf, cv::IMREAD_COLOR);
+      for (int y = 0; y < img.rows; ++y)
+        for (int x = 0; x < img.cols / 2; ++x) {
+          const cv::Vec3b p = img.at<cv::Vec3b>(y, x);
+          green += p[1] > p[2] + 60 && p[1] > p[0] + 60 ? 1 : 0;
+        }
+    }
+    out.push_back(green);
+  }
+  return out;
+}
+
+// A piece of a mask (Observation::columns) is shown alone: the view highlights the mask only in
+// the piece's columns. Every observation made a piece of its mask's first 4 columns: no view shows
+// more green than the whole mask's, and the wide masks' views less than half.
+TEST(ReasoningStage, PiecesAreShownAlone) {
+  auto green = [](bool pieces) {
+    TempRun run;
+    if (pieces) {
+      auto obs = read_observations(run.dir / "observations.json");
+      for (auto& o : obs) {
+        const auto frame = perception::read_frame_masks(
+            run.dir / "masks" / fmt::format("{:06d}.json", o.frame), false);
+        const cv::Rect box = frame.masks.at(static_cast<std::size_t>(o.mask)).box;
+        o.columns = {box.x, box.x + 3};
+      }
+      write_observations(run.dir / "observations.json", obs);
+    }
+    FakeVlmServer server;
+    server.expect_schema = true;
+    ReasoningConfig c = http_config("openai", server.openai_base_url());
+    c.views.views = "single";
+    c.max_in_flight = 1;  // requests in cluster order, the same in both runs
+    const int clusters = static_cast<int>(read_clusters(run.dir / "clusters.json").size());
+    for (int k = 0; k < clusters; ++k) server.push({.body = answer("pallet", "movable")});
+    run_reason_stage(demo(), c, run.dir);
+    for (const auto& v : server.violations()) ADD_FAILURE() << v;
+    return green_pixels_per_request(server);
+  };
+  const auto whole = green(false), pieces = green(true);
+  ASSERT_EQ(whole.size(), pieces.size());
+  ASSERT_GE(whole.size(), 15u);
+  int much_less = 0;
+  for (std::size_t k = 0; k < whole.size(); ++k) {
+    EXPECT_LE(pieces[k], whole[k] + 5) << "request " << k;  // a few pixels of JPEG noise
+    much_less += 2 * pieces[k] < whole[k] ? 1 : 0;
+  }
+  EXPECT_GE(much_less, 10);
 }
 
 // Four in flight, then a re-run from the cache: zero requests, the same answers; the key is in

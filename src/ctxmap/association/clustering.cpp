@@ -10,34 +10,12 @@
 #include "ctxmap/association/footprint.hpp"
 #include "ctxmap/association/stray_points.hpp"
 #include "ctxmap/core/polygon.hpp"
+#include "ctxmap/core/union_find.hpp"
 
 namespace ctxmap::association {
 namespace {
 
-class UnionFind {
- public:
-  explicit UnionFind(std::size_t n) : parent_(n), rank_(n, 0) {
-    std::iota(parent_.begin(), parent_.end(), 0);
-  }
-  int find(int x) {
-    int root = x;
-    while (parent_[root] != root) root = parent_[root];
-    while (parent_[x] != root) x = std::exchange(parent_[x], root);
-    return root;
-  }
-  void unite(int a, int b) {
-    a = find(a);
-    b = find(b);
-    if (a == b) return;
-    if (rank_[a] < rank_[b]) std::swap(a, b);
-    parent_[b] = a;
-    if (rank_[a] == rank_[b]) ++rank_[a];
-  }
-
- private:
-  std::vector<int> parent_;
-  std::vector<int> rank_;
-};
+using core::UnionFind;
 
 // Turns groups of observation indices into ordered, numbered clusters.
 std::vector<Cluster> build_clusters(const std::vector<Observation>& observations,
@@ -109,7 +87,7 @@ void merge_by_overlap(const std::vector<Observation>& observations, const std::v
         if (cell == index.end()) continue;
         seen_here.clear();
         for (int j : cell->second) {
-          const int root = sets.find(j);
+          const int root = static_cast<int>(sets.find(j));
           if (root == a || std::find(seen_here.begin(), seen_here.end(), root) != seen_here.end())
             continue;
           seen_here.push_back(root);
@@ -207,7 +185,7 @@ void merge_by_free_space(const std::vector<Observation>& observations,
         gb.cells = footprint_union(gb.cells, ga.cells);
         gb.x0 = std::min(gb.x0, ga.x0), gb.x1 = std::max(gb.x1, ga.x1);
         gb.y0 = std::min(gb.y0, ga.y0), gb.y1 = std::max(gb.y1, ga.y1);
-        gb.root = sets.find(gb.root);
+        gb.root = static_cast<int>(sets.find(gb.root));
         ga.gone = true;
         merged = true;
         break;

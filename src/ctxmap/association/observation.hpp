@@ -2,6 +2,7 @@
 // One mask of one keyframe turned into geometry: the kept laser points inside it, in the map frame,
 // and their footprint (occupied cells at map resolution).
 
+#include <array>
 #include <cstdint>
 #include <limits>
 #include <vector>
@@ -36,6 +37,9 @@ struct Observation {
   // object may be, which the camera could not see. Association compares regions.
   Footprint region;
   int gt_instance = -1;  // majority ground-truth instance of its points (-1 unknown, 0 structure)
+  // For one piece of a mask whose points fall apart in the map (several observations share frame
+  // and mask): the image columns, first and last, its points land in; {-1, -1} for a whole mask.
+  std::array<int, 2> columns{-1, -1};
 };
 
 struct Cluster {

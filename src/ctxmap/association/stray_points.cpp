@@ -3,23 +3,17 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <numeric>
 #include <utility>
 
 #include "ctxmap/association/observation.hpp"
+#include "ctxmap/core/union_find.hpp"
 
 namespace ctxmap::association {
 
-std::vector<core::Vec2> drop_stray_points(const std::vector<core::Vec2>& points, double gap,
-                                          double keep_fraction, double max_extent) {
+std::vector<std::vector<std::size_t>> point_groups(const std::vector<core::Vec2>& points,
+                                                   double gap) {
   const std::size_t n = points.size();
-  if (!(gap > 0) || n < 2) return points;
-  std::vector<std::size_t> parent(n);
-  std::iota(parent.begin(), parent.end(), 0);
-  auto find = [&](std::size_t x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  };
+  core::UnionFind sets(n);
   // Points within `gap` of each other lie in the same or adjacent gap-sized cells; cells sorted
   // by key stand in for a hash grid (called once per observation: no per-call tables).
   std::vector<std::pair<std::int64_t, std::size_t>> by_cell;
@@ -40,38 +34,51 @@ std::vector<core::Vec2> drop_stray_points(const std::vector<core::Vec2>& points,
         for (; it != by_cell.end() && it->first == k; ++it) {
           const std::size_t j = it->second;
           if (j <= i) continue;
-          const std::size_t ri = find(i), rj = find(j);
-          if (ri != rj && (points[i] - points[j]).squaredNorm() <= gap2) parent[ri] = rj;
+          if ((points[i] - points[j]).squaredNorm() <= gap2) sets.unite(i, j);
         }
       }
   }
-  std::vector<std::size_t> size_of(n, 0);
-  std::size_t largest = 0, largest_root = 0;
-  for (const auto& [key, i] : by_cell) {
-    const std::size_t root = find(i), size = ++size_of[root];
-    if (size > largest || (size == largest && root < largest_root))
-      largest = size, largest_root = root;
-  }
-  core::Vec2 centre = core::Vec2::Zero();
-  for (const auto& [key, i] : by_cell)
-    if (find(i) == largest_root) centre += points[i];
-  centre /= static_cast<double>(largest);
-  // A group counts when it is big enough and lies wholly within one object's reach of the largest.
-  std::vector<char> within(n, 1);
-  if (max_extent > 0)
-    for (const auto& [key, i] : by_cell)
-      if ((points[i] - centre).norm() > max_extent) within[find(i)] = 0;
-  std::vector<core::Vec2> kept;
-  kept.reserve(n);
+  std::vector<std::vector<std::size_t>> groups;
+  std::vector<std::size_t> group_of(n, n);
   for (std::size_t i = 0; i < n; ++i) {
     if (!points[i].allFinite()) continue;
-    const std::size_t root = find(i);
-    if (root == largest_root ||
-        (within[root] != 0 &&
-         static_cast<double>(size_of[root]) >= keep_fraction * static_cast<double>(largest)))
-      kept.push_back(points[i]);
+    std::size_t& g = group_of[sets.find(i)];
+    if (g == n) {
+      g = groups.size();
+      groups.emplace_back();
+    }
+    groups[g].push_back(i);
   }
-  return kept;
+  return groups;
+}
+
+std::vector<core::Vec2> drop_stray_points(const std::vector<core::Vec2>& points, double gap,
+                                          double keep_fraction, double max_extent) {
+  if (!(gap > 0) || points.size() < 2) return points;
+  const auto groups = point_groups(points, gap);
+  if (groups.empty()) return {};
+  std::size_t largest = 0;  // the first of the largest groups
+  for (std::size_t g = 1; g < groups.size(); ++g)
+    if (groups[g].size() > groups[largest].size()) largest = g;
+  core::Vec2 centre = core::Vec2::Zero();
+  for (std::size_t i : groups[largest]) centre += points[i];
+  centre /= static_cast<double>(groups[largest].size());
+  // A group counts when it is big enough and lies wholly within one object's reach of the largest.
+  std::vector<char> keep(points.size(), 0);
+  for (std::size_t g = 0; g < groups.size(); ++g) {
+    bool kept = g == largest || static_cast<double>(groups[g].size()) >=
+                                    keep_fraction * static_cast<double>(groups[largest].size());
+    if (kept && g != largest && max_extent > 0)
+      for (std::size_t i : groups[g])
+        if ((points[i] - centre).norm() > max_extent) kept = false;
+    if (kept)
+      for (std::size_t i : groups[g]) keep[i] = 1;
+  }
+  std::vector<core::Vec2> out;
+  out.reserve(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i)
+    if (keep[i] != 0) out.push_back(points[i]);
+  return out;
 }
 
 }  // namespace ctxmap::association

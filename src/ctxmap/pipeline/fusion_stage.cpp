@@ -10,6 +10,7 @@
 
 #include "ctxmap/association/footprint.hpp"
 #include "ctxmap/core/error.hpp"
+#include "ctxmap/core/union_find.hpp"
 #include "ctxmap/eval/gt_on_map.hpp"
 #include "ctxmap/eval/semantic_metrics.hpp"
 #include "ctxmap/fusion/fusion.hpp"
@@ -59,37 +60,18 @@ std::unordered_map<int, Answer> read_answers(const fs::path& path) {
   return out;
 }
 
-// Clusters the reasoning stage named alike whose footprints come within `reach` cells of each other
-// are one object seen in pieces (a rack's two faces, a conveyor's two sides): the VLM's view of
-// the whole object joins what the 2D footprints could not.
-std::vector<fusion::ObjectLabel> merge_alike(std::vector<fusion::ObjectLabel> objects, int reach) {
-  if (reach < 0 || objects.size() < 2) return objects;
-  std::vector<std::size_t> parent(objects.size());
-  for (std::size_t i = 0; i < parent.size(); ++i) parent[i] = i;
-  auto find = [&](std::size_t x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  };
-  std::unordered_map<std::int64_t, std::vector<std::size_t>> owners;
-  for (std::size_t i = 0; i < objects.size(); ++i)
-    for (auto key : objects[i].footprint) owners[key].push_back(i);
-  auto alike = [&](std::size_t a, std::size_t b) {
-    return objects[a].class_name != "unknown" && eval::normalize_class(objects[a].class_name) ==
-                                                     eval::normalize_class(objects[b].class_name);
-  };
-  for (std::size_t i = 0; i < objects.size(); ++i)
-    for (auto key : objects[i].footprint)
-      for (int dx = -reach; dx <= reach; ++dx)
-        for (int dy = -reach; dy <= reach; ++dy) {
-          const auto it = owners.find(
-              association::cell_key(association::cell_x(key) + dx, association::cell_y(key) + dy));
-          if (it == owners.end()) continue;
-          for (std::size_t j : it->second)
-            if (j != i && find(i) != find(j) && alike(i, j)) parent[find(j)] = find(i);
-        }
+bool named_alike(const fusion::ObjectLabel& a, const fusion::ObjectLabel& b) {
+  return a.class_name != "unknown" &&
+         eval::normalize_class(a.class_name) == eval::normalize_class(b.class_name);
+}
+
+// Each set of `sets` becomes one object: the smallest instance id, the views added up, the
+// footprints united; ordered by instance.
+std::vector<fusion::ObjectLabel> join_sets(const std::vector<fusion::ObjectLabel>& objects,
+                                           core::UnionFind& sets) {
   std::map<std::size_t, fusion::ObjectLabel> merged;
   for (std::size_t i = 0; i < objects.size(); ++i) {
-    auto [it, fresh] = merged.try_emplace(find(i), objects[i]);
+    auto [it, fresh] = merged.try_emplace(sets.find(i), objects[i]);
     if (fresh) continue;
     fusion::ObjectLabel& m = it->second;
     m.instance = std::min(m.instance, objects[i].instance);
@@ -106,7 +88,45 @@ std::vector<fusion::ObjectLabel> merge_alike(std::vector<fusion::ObjectLabel> ob
   return out;
 }
 
+// Clusters the reasoning stage named alike whose footprints come within `reach` cells of each other
+// are one object seen in pieces (a rack's two faces, a conveyor's two sides): the VLM's view of
+// the whole object joins what the 2D footprints could not.
+std::vector<fusion::ObjectLabel> merge_alike(std::vector<fusion::ObjectLabel> objects, int reach) {
+  if (reach < 0 || objects.size() < 2) return objects;
+  core::UnionFind sets(objects.size());
+  std::unordered_map<std::int64_t, std::vector<std::size_t>> owners;
+  for (std::size_t i = 0; i < objects.size(); ++i)
+    for (auto key : objects[i].footprint) owners[key].push_back(i);
+  for (std::size_t i = 0; i < objects.size(); ++i)
+    for (auto key : objects[i].footprint)
+      for (int dx = -reach; dx <= reach; ++dx)
+        for (int dy = -reach; dy <= reach; ++dy) {
+          const auto it = owners.find(
+              association::cell_key(association::cell_x(key) + dx, association::cell_y(key) + dy));
+          if (it == owners.end()) continue;
+          for (std::size_t j : it->second)
+            if (j != i && named_alike(objects[i], objects[j])) sets.unite(i, j);
+        }
+  return join_sets(objects, sets);
+}
+
 }  // namespace
+
+std::vector<fusion::ObjectLabel> merge_pieces(
+    const std::vector<fusion::ObjectLabel>& objects,
+    const std::vector<std::vector<std::pair<int, int>>>& masks_of) {
+  core::UnionFind sets(objects.size());
+  std::map<std::pair<int, int>, std::vector<std::size_t>> holders;
+  for (std::size_t i = 0; i < objects.size() && i < masks_of.size(); ++i)
+    for (const auto& frame_mask : masks_of[i]) holders[frame_mask].push_back(i);
+  for (const auto& [frame_mask, held_by] : holders)
+    for (std::size_t a : held_by)
+      for (std::size_t b : held_by)
+        if (a < b && named_alike(objects[a], objects[b])) sets.unite(a, b);
+  return join_sets(objects, sets);
+}
+
+namespace {}  // namespace
 
 FuseStageSummary run_fuse_stage(const FusionStageConfig& config, const fs::path& run,
                                 const io::Recording* oracle, bool truth_attributes) {
@@ -128,6 +148,18 @@ FuseStageSummary run_fuse_stage(const FusionStageConfig& config, const fs::path&
     o.views = static_cast<int>(c.observations.size());
     o.footprint = c.footprint;
     objects.push_back(std::move(o));
+  }
+  if (config.merge_pieces) {
+    // Which masks each cluster holds pieces of.
+    const auto observations = read_observations(run / "observations.json");
+    std::unordered_map<int, const association::Observation*> by_id;
+    for (const auto& o : observations) by_id[o.id] = &o;
+    std::vector<std::vector<std::pair<int, int>>> masks_of(clusters.size());
+    for (std::size_t k = 0; k < clusters.size(); ++k)
+      for (int id : clusters[k].observations)
+        if (const auto it = by_id.find(id); it != by_id.end() && it->second->columns[0] >= 0)
+          masks_of[k].emplace_back(it->second->frame, it->second->mask);
+    objects = merge_pieces(objects, masks_of);
   }
   objects = merge_alike(std::move(objects), config.merge_alike_cells);
   // The laser sees an object's faces from the keyframes only, the GM holds what all scans hit, and

@@ -6,7 +6,10 @@
 // semantic_map.png and movability_map.png over the occupancy grid.
 
 #include <filesystem>
+#include <utility>
+#include <vector>
 
+#include "ctxmap/fusion/semantic_map.hpp"
 #include "ctxmap/io/recording.hpp"
 
 namespace ctxmap::pipeline {
@@ -14,6 +17,7 @@ namespace ctxmap::pipeline {
 struct FusionStageConfig {
   int tolerance_cells = 6;
   int merge_alike_cells = -1;
+  bool merge_pieces = true;
   bool fill_hull = true;
   double oracle_tolerance_m = 0.10;
 };
@@ -27,6 +31,10 @@ void visit_fields(V& v, FusionStageConfig& c) {
   v.field("merge_alike_cells", c.merge_alike_cells,
           "clusters the reasoning stage named alike whose footprints come within this many cells "
           "are one object (its pieces); -1: never merge");
+  v.field("merge_pieces", c.merge_pieces,
+          "clusters holding pieces of one mask (perception.split_gap) that the reasoning stage "
+          "named alike are one object: the mask showed one thing whose points the laser saw with "
+          "a gap (a pallet's stringers, a conveyor's two sides)");
   v.field("fill_hull", c.fill_hull,
           "a cluster covers the convex hull of its footprint, not only the cells its observations "
           "hit (the GM holds what every scan hit; keyframes saw a part)");
@@ -35,6 +43,15 @@ void visit_fields(V& v, FusionStageConfig& c) {
       "oracle fusion: how far outside a ground-truth footprint a point still belongs to it [m]");
 }
 
+// Objects (one per cluster, in cluster order) that hold pieces of a common mask, masks_of[i]
+// listing the (frame, mask) pairs whose pieces object i holds, and that are named alike (same
+// normalised class, not unknown) become one: the smallest instance id, views added up, footprints
+// united. Different names keep the pieces apart: a pallet jack and its load, an object and the
+// wall its mask bled onto. Ordered by instance.
+std::vector<fusion::ObjectLabel> merge_pieces(
+    const std::vector<fusion::ObjectLabel>& objects,
+    const std::vector<std::vector<std::pair<int, int>>>& masks_of);
+
 struct FuseStageSummary {
   std::size_t points = 0;
   std::size_t labelled_points = 0;
@@ -42,7 +59,8 @@ struct FuseStageSummary {
   double wall_s = 0.0;
 };
 
-// Reads gm_points.csv, clusters.json, reasoning.jsonl and map.yaml from `run`. With `oracle`
+// Reads gm_points.csv, clusters.json, reasoning.jsonl, observations.json (with merge_pieces) and
+// map.yaml from `run`. With `oracle`
 // (the recording, for its ground truth; poses.csv is read too), points take the ground-truth
 // instance instead (the paper's "fusion GT"), with the attributes predicted for the cluster that
 // covers most of that instance's points.

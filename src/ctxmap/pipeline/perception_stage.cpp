@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
 
@@ -99,7 +101,48 @@ void append_map_points(const std::vector<MapPoint>& map, const core::Pose2& pose
   }
 }
 
+// A mask's points that fall apart in the map (groups linked by steps up to split_gap) are pieces:
+// separate observations of the same mask, so that association and reasoning can tell a pallet
+// jack from the load on it, a box from the box beside it, an object from the wall its mask bled
+// onto. Groups smaller than split_keep of the largest are strays and go; a mask that is one group
+// stays one observation (the cluster stage drops its strays).
+std::vector<association::Observation> split_into_pieces(association::Observation whole,
+                                                        const std::vector<int>& gt,
+                                                        const std::vector<int>& columns,
+                                                        const PerceptionConfig& config) {
+  if (!splits_masks(config) || !(config.split_gap > 0)) return {std::move(whole)};
+  const auto groups = association::point_groups(whole.points, config.split_gap);
+  std::size_t largest = 0;
+  for (const auto& g : groups) largest = std::max(largest, g.size());
+  const auto is_piece = [&](const std::vector<std::size_t>& g) {
+    return static_cast<double>(g.size()) >= config.split_keep * static_cast<double>(largest);
+  };
+  if (std::count_if(groups.begin(), groups.end(), is_piece) < 2) return {std::move(whole)};
+  std::vector<association::Observation> pieces;
+  for (const auto& g : groups) {
+    if (!is_piece(g)) continue;
+    association::Observation piece = whole;
+    piece.points.clear();
+    piece.columns = {std::numeric_limits<int>::max(), std::numeric_limits<int>::min()};
+    std::map<int, int> votes;
+    for (std::size_t i : g) {
+      piece.points.push_back(whole.points[i]);
+      if (gt[i] >= 0) ++votes[gt[i]];
+      piece.columns = {std::min(piece.columns[0], columns[i]),
+                       std::max(piece.columns[1], columns[i])};
+    }
+    piece.gt_instance = majority(votes);
+    pieces.push_back(std::move(piece));
+  }
+  return pieces;
+}
+
 }  // namespace
+
+bool splits_masks(const PerceptionConfig& config) {
+  if (config.split_masks == "auto") return config.segmentation.backend == "graph";
+  return config.split_masks == "on";
+}
 
 void write_observations(const fs::path& path, const std::vector<association::Observation>& obs) {
   json list = json::array();
@@ -109,11 +152,12 @@ void write_observations(const fs::path& path, const std::vector<association::Obs
     json entry = {
         {"id", o.id}, {"frame", o.frame}, {"mask", o.mask}, {"gt_instance", o.gt_instance}};
     if (o.viewpoint.allFinite()) entry["viewpoint"] = {o.viewpoint.x(), o.viewpoint.y()};
+    if (o.columns[0] >= 0) entry["columns"] = {o.columns[0], o.columns[1]};
     entry["points"] = std::move(pts);
     list.push_back(std::move(entry));
   }
   const json doc = {
-      {"format", "ctxmap-observations"}, {"format_version", 2}, {"observations", list}};
+      {"format", "ctxmap-observations"}, {"format_version", 3}, {"observations", list}};
   io::write_file_atomic(path, doc.dump() + "\n");
 }
 
@@ -124,11 +168,12 @@ std::vector<association::Observation> read_observations(const fs::path& path) {
   } catch (const json::exception& e) {
     throw core::Error(std::string("not valid JSON: ") + e.what(), {path.string(), 0, ""});
   }
-  // Version 1 had no viewpoints: its observations get regions equal to their footprints.
+  // Version 1 had no viewpoints: its observations get regions equal to their footprints. Version
+  // 2 had no pieces: every observation is a whole mask.
   const int version = doc.is_object() ? doc.value("format_version", 0) : 0;
   if (!doc.is_object() || doc.value("format", "") != "ctxmap-observations" || version < 1 ||
-      version > 2)
-    throw core::Error("not a ctxmap-observations file of format_version 1 or 2",
+      version > 3)
+    throw core::Error("not a ctxmap-observations file of format_version 1 to 3",
                       {path.string(), 0, "format"});
   std::vector<association::Observation> out;
   try {
@@ -141,6 +186,13 @@ std::vector<association::Observation> read_observations(const fs::path& path) {
       if (o.contains("viewpoint"))
         ob.viewpoint = core::Vec2(o.at("viewpoint").at(0).get<double>(),
                                   o.at("viewpoint").at(1).get<double>());
+      if (o.contains("columns")) {
+        ob.columns = {o.at("columns").at(0).get<int>(), o.at("columns").at(1).get<int>()};
+        if (ob.columns[0] < 0 || ob.columns[1] < ob.columns[0])
+          throw core::Error(
+              "observation " + std::to_string(ob.id) + ": columns must be 0 <= " + "first <= last",
+              {path.string(), 0, "observations[" + std::to_string(out.size()) + "]"});
+      }
       for (const auto& p : o.at("points"))
         ob.points.emplace_back(p.at(0).get<double>(), p.at(1).get<double>());
       out.push_back(std::move(ob));
@@ -217,6 +269,7 @@ SegmentStageSummary run_segment_stage(const io::Recording& rec, const core::Traj
         pose.apply(core::Vec2(calib.base_to_camera.x, calib.base_to_camera.y));
     std::vector<association::Observation> obs(masks.masks.size());
     std::vector<std::map<int, int>> votes(obs.size());
+    std::vector<std::vector<int>> point_gt(obs.size()), point_column(obs.size());
     std::string csv = "laser,beam,u,v,depth,kept,mask\n";
     for (const auto& p : projected) {
       if (p.point.laser < 0 && !p.kept) continue;  // a map point the camera does not see
@@ -232,6 +285,8 @@ SegmentStageSummary run_segment_stage(const io::Recording& rec, const core::Traj
               p.point.laser < 0 ? map_points[static_cast<std::size_t>(p.point.beam)].p
                                 : pose.apply(core::Vec2(p.point.p_base.x(), p.point.p_base.y())));
           if (p.point.gt_instance >= 0) ++votes[m][p.point.gt_instance];
+          point_gt[m].push_back(p.point.gt_instance);
+          point_column[m].push_back(static_cast<int>(std::floor(p.pixel.x() + 0.5)));
         }
       }
       csv += fmt::format("{},{},{:.2f},{:.2f},{:.3f},{},{}\n", p.point.laser, p.point.beam,
@@ -243,7 +298,8 @@ SegmentStageSummary run_segment_stage(const io::Recording& rec, const core::Traj
       obs[m].mask = static_cast<int>(m);
       obs[m].gt_instance = majority(votes[m]);
       obs[m].viewpoint = viewpoint;
-      r.observations.push_back(std::move(obs[m]));
+      for (auto& piece : split_into_pieces(obs[m], point_gt[m], point_column[m], config))
+        r.observations.push_back(std::move(piece));
     }
     r.correspondences_csv = std::move(csv);
     r.frame = masks.frame;

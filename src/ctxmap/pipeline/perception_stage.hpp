@@ -35,7 +35,13 @@ struct PerceptionConfig {
   double map_points_range = 10.0;
   bool see_over_occluders = true;
   double behind_object_margin = 1.5;
+  std::string split_masks = "auto";  // auto | on | off
+  double split_gap = 0.3;
+  double split_keep = 0.3;
 };
+
+// Whether the segment stage splits masks into pieces under this config (split_masks).
+bool splits_masks(const PerceptionConfig& config);
 
 template <class V>
 void visit_fields(V& v, PerceptionConfig& c) {
@@ -61,6 +67,18 @@ void visit_fields(V& v, PerceptionConfig& c) {
           "the mask reaches lower in the image, in the point's column, than the floor this far in "
           "front of the point (a wall seen past a mask's edge, the part of a pallet jack hidden "
           "under its load); <= 0 disables the test");
+  v.choice("split_masks", c.split_masks, {"auto", "on", "off"},
+           "a mask's points that fall apart in the map, into groups linked by steps up to "
+           "split_gap, become one observation per group (pieces of the mask): a pallet jack and "
+           "the load on it, two boxes in one mask, an object and the wall its mask bled onto; the "
+           "reasoning stage shows each piece on its own and fusion joins the pieces it names "
+           "alike (fusion.merge_pieces); auto: on for the built-in segmenter, whose colour "
+           "regions often span objects, off for the oracle's whole-object masks");
+  v.field("split_gap", c.split_gap,
+          "[m] split_masks: points closer than this are one piece (as association.stray_gap)");
+  v.field("split_keep", c.split_keep,
+          "pieces with fewer than this fraction of the largest piece's points are strays and are "
+          "dropped");
 }
 
 struct AssociationConfig {

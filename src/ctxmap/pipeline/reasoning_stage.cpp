@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <map>
@@ -15,6 +16,7 @@
 #include "ctxmap/core/progress.hpp"
 #include "ctxmap/io/atomic_write.hpp"
 #include "ctxmap/perception/mask_io.hpp"
+#include "ctxmap/perception/mask_piece.hpp"
 #include "ctxmap/pipeline/perception_stage.hpp"
 #include "ctxmap/reasoning/answer_parser.hpp"
 #include "ctxmap/reasoning/ontology.hpp"
@@ -59,16 +61,35 @@ class MaskStore {
 // A view's content address: the image file's bytes, the mask and how the composite is drawn
 // determine the composite's pixels.
 std::string view_address(const fs::path& image_file, const perception::Mask& m,
-                         const perception::Rle& rle, const reasoning::CompositeConfig& c) {
+                         const perception::Rle& rle, const std::array<int, 2>& columns,
+                         const reasoning::CompositeConfig& c) {
   reasoning::Sha256 h;
   h.add(io::read_file(image_file));
   h.add(fmt::format("{} {} {} {}", m.box.x, m.box.y, m.box.width, m.box.height));
+  if (columns[0] >= 0)
+    h.add(fmt::format("piece {} {} {}", columns[0], columns[1], c.piece_padding_px));
   std::string counts;
   for (std::uint32_t n : rle.counts) counts += std::to_string(n) + ",";
   h.add(counts);
   h.add(fmt::format("{} {} {} {} {}", c.max_side, c.jpeg_quality, c.crop_padding, c.mask_alpha,
                     c.outline_px));
   return h.hex();
+}
+
+// The mask as the view shows it: a piece of a mask (Observation::columns) only in its columns.
+struct ShownMask {
+  cv::Mat bitmap;
+  cv::Rect box;
+};
+
+ShownMask shown_mask(const perception::Mask& m, const perception::Rle& rle,
+                     const std::array<int, 2>& columns, int padding_px) {
+  ShownMask s{perception::decode_rle(rle), m.box};
+  if (columns[0] < 0) return s;
+  const cv::Rect box = perception::keep_columns(s.bitmap, columns[0], columns[1], padding_px);
+  if (box.area() == 0) return {perception::decode_rle(rle), m.box};  // nothing there: the mask
+  s.box = box;
+  return s;
 }
 
 struct ViewUsed {
@@ -212,7 +233,7 @@ ReasonStageSummary run_reason_stage(const io::Recording& rec, const ReasoningCon
       v.observation = o.id;
       v.frame = o.frame;
       v.mask = o.mask;
-      v.mask_area = m.area;
+      v.mask_area = m.area;  // pieces too: the mask's size says how close and clear the view is
       v.viewpoint = o.viewpoint.allFinite() ? o.viewpoint : centre;
       v.object_centre = centre;
       v.mask_score = m.score;
@@ -233,6 +254,7 @@ ReasonStageSummary run_reason_stage(const io::Recording& rec, const ReasoningCon
       std::size_t row;
       std::shared_ptr<const perception::FrameMasks> frame;
       int mask;
+      std::array<int, 2> columns;
     };
     std::vector<Selected> selected;
     std::string addresses;
@@ -244,9 +266,10 @@ ReasonStageSummary run_reason_stage(const io::Recording& rec, const ReasoningCon
             fmt::format("cluster {}: frame {} has no image in the recording", c.id, v.frame));
       auto frame = masks.get(v.frame);
       const auto m = static_cast<std::size_t>(v.mask);
+      const std::array<int, 2> columns = observation_of.at(v.observation)->columns;
       addresses += view_address(rec.dir() / rec.frames()[row->second].image, frame->masks[m],
-                                frame->rles[m], config.composite);
-      selected.push_back({row->second, std::move(frame), v.mask});
+                                frame->rles[m], columns, config.composite);
+      selected.push_back({row->second, std::move(frame), v.mask, columns});
       r.views.push_back({v.observation, v.frame, v.mask});
     }
     request.prompt =
@@ -265,11 +288,12 @@ ReasonStageSummary run_reason_stage(const io::Recording& rec, const ReasoningCon
     } else {
       for (const Selected& v : selected) {
         const auto k = static_cast<std::size_t>(v.mask);
-        const perception::Mask& m = v.frame->masks[k];
-        const cv::Mat bitmap = perception::decode_rle(v.frame->rles[k]);
-        request.jpeg_images.push_back(reasoning::encode_jpeg(
-            reasoning::render_composite(rec.load_image(v.row), bitmap, m.box, config.composite),
-            config.composite.jpeg_quality));
+        const ShownMask shown = shown_mask(v.frame->masks[k], v.frame->rles[k], v.columns,
+                                           config.composite.piece_padding_px);
+        request.jpeg_images.push_back(
+            reasoning::encode_jpeg(reasoning::render_composite(rec.load_image(v.row), shown.bitmap,
+                                                               shown.box, config.composite),
+                                   config.composite.jpeg_quality));
       }
       const reasoning::QueryOutcome q = reasoning::query_with_retries(
           *backend, request, config.retry, 0x9e3779b97f4a7c15ull ^ c.id);

@@ -188,10 +188,11 @@ std::vector<StageReport> run_pipeline(const fs::path& recording_dir, const fs::p
       {"fuse",
        section_yaml(config.fusion) + (options.oracle_fusion ? "oracle: true\n" : "") +
            (truth_attributes ? "truth attributes: true\n" : ""),
-       options.oracle_fusion ? with(rec_files, {"gm_points.csv", "clusters.json", "reasoning.jsonl",
-                                                "map.yaml", "map.pgm", "poses.csv"})
-                             : std::vector<fs::path>{"gm_points.csv", "clusters.json",
-                                                     "reasoning.jsonl", "map.yaml", "map.pgm"},
+       options.oracle_fusion
+           ? with(rec_files, {"gm_points.csv", "clusters.json", "observations.json",
+                              "reasoning.jsonl", "map.yaml", "map.pgm", "poses.csv"})
+           : std::vector<fs::path>{"gm_points.csv", "clusters.json", "observations.json",
+                                   "reasoning.jsonl", "map.yaml", "map.pgm"},
        {},
        {"semantic_map.ply", "semantic_map.csv", "objects.json", "semantic_map.png",
         "movability_map.png"},

@@ -34,6 +34,8 @@ void validate(const CompositeConfig& c) {
     fail("mask_alpha", "must be in 0..1, got " + std::to_string(c.mask_alpha));
   if (c.outline_px < 0 || c.outline_px > 50)
     fail("outline_px", "must be in 0..50, got " + std::to_string(c.outline_px));
+  if (c.piece_padding_px < 0)
+    fail("piece_padding_px", "must be >= 0, got " + std::to_string(c.piece_padding_px));
 }
 
 cv::Rect padded_crop(const cv::Rect& box, double padding, cv::Size image) {

@@ -16,6 +16,7 @@ struct CompositeConfig {
   double crop_padding = 0.25;  // close-up margin on each side, as a fraction of the box's size
   double mask_alpha = 0.45;    // opacity of the green fill over the mask, 0..1
   int outline_px = 2;          // width of the green mask outline at frame resolution [px]; 0 = none
+  int piece_padding_px = 8;    // a mask's piece shows its points' columns and this much either side
 };
 
 template <class V>
@@ -29,6 +30,9 @@ void visit_fields(V& v, CompositeConfig& c) {
   v.field("mask_alpha", c.mask_alpha, "opacity of the green fill over the mask, 0..1");
   v.field("outline_px", c.outline_px,
           "width of the green mask outline [px] at the frame's resolution; 0 draws none");
+  v.field("piece_padding_px", c.piece_padding_px,
+          "for a piece of a mask (perception.split_gap): the view highlights the mask only in the "
+          "image columns the piece's points land in, widened by this many pixels on each side");
 }
 
 // Throws core::Error when the config is out of range (names the field).
