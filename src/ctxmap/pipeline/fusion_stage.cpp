@@ -168,6 +168,7 @@ FuseStageSummary run_fuse_stage(const FusionStageConfig& config, const fs::path&
     for (auto& o : objects) o.footprint = association::hull_cells(o.footprint);
   std::vector<fusion::SemanticPoint> points =
       fusion::fuse(gm, objects, resolution, config.tolerance_cells);
+  fusion::grow_into_unlabeled(points, config.grow);
 
   if (oracle) {
     const auto& gt = oracle->ground_truth();

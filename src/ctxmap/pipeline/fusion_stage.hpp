@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "ctxmap/fusion/grow.hpp"
 #include "ctxmap/fusion/semantic_map.hpp"
 #include "ctxmap/io/recording.hpp"
 
@@ -19,6 +20,7 @@ struct FusionStageConfig {
   int merge_alike_cells = -1;
   bool merge_pieces = true;
   bool fill_hull = true;
+  fusion::GrowConfig grow;
   double oracle_tolerance_m = 0.10;
 };
 
@@ -38,6 +40,13 @@ void visit_fields(V& v, FusionStageConfig& c) {
   v.field("fill_hull", c.fill_hull,
           "a cluster covers the convex hull of its footprint, not only the cells its observations "
           "hit (the GM holds what every scan hit; keyframes saw a part)");
+  v.field("grow_gap", c.grow.gap,
+          "[m] unlabeled points linked by steps up to this long to the points of exactly one named "
+          "object join it while it stays object-sized (grow_max_width x grow_max_length): the "
+          "faces the keyframes never showed, which the scans hit; 0 disables");
+  v.field("grow_max_width", c.grow.max_width, "[m] see grow_gap (as association.max_object_width)");
+  v.field("grow_max_length", c.grow.max_length,
+          "[m] see grow_gap (as association.max_object_length)");
   v.field(
       "oracle_tolerance_m", c.oracle_tolerance_m,
       "oracle fusion: how far outside a ground-truth footprint a point still belongs to it [m]");
