@@ -126,8 +126,6 @@ std::vector<fusion::ObjectLabel> merge_pieces(
   return join_sets(objects, sets);
 }
 
-namespace {}  // namespace
-
 FuseStageSummary run_fuse_stage(const FusionStageConfig& config, const fs::path& run,
                                 const io::Recording* oracle, bool truth_attributes) {
   const auto start = std::chrono::steady_clock::now();

@@ -190,7 +190,7 @@ std::vector<association::Observation> read_observations(const fs::path& path) {
         ob.columns = {o.at("columns").at(0).get<int>(), o.at("columns").at(1).get<int>()};
         if (ob.columns[0] < 0 || ob.columns[1] < ob.columns[0])
           throw core::Error(
-              "observation " + std::to_string(ob.id) + ": columns must be 0 <= " + "first <= last",
+              "observation " + std::to_string(ob.id) + ": columns must be 0 <= first <= last",
               {path.string(), 0, "observations[" + std::to_string(out.size()) + "]"});
       }
       for (const auto& p : o.at("points"))
