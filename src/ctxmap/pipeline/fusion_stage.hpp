@@ -34,7 +34,7 @@ void visit_fields(V& v, FusionStageConfig& c) {
           "clusters the reasoning stage named alike whose footprints come within this many cells "
           "are one object (its pieces); -1: never merge");
   v.field("merge_pieces", c.merge_pieces,
-          "clusters holding pieces of one mask (perception.split_gap) that the reasoning stage "
+          "clusters holding pieces of one mask (perception.split_masks) that the reasoning stage "
           "named alike are one object: the mask showed one thing whose points the laser saw with "
           "a gap (a pallet's stringers, a conveyor's two sides)");
   v.field("fill_hull", c.fill_hull,

@@ -30,9 +30,10 @@ void visit_fields(V& v, CompositeConfig& c) {
   v.field("mask_alpha", c.mask_alpha, "opacity of the green fill over the mask, 0..1");
   v.field("outline_px", c.outline_px,
           "width of the green mask outline [px] at the frame's resolution; 0 draws none");
-  v.field("piece_padding_px", c.piece_padding_px,
-          "for a piece of a mask (perception.split_gap): the view highlights the mask only in the "
-          "image columns the piece's points land in, widened by this many pixels on each side");
+  v.field(
+      "piece_padding_px", c.piece_padding_px,
+      "for a piece of a mask (perception.split_masks): the view highlights the mask only in the "
+      "image columns the piece's points land in, widened by this many pixels on each side");
 }
 
 // Throws core::Error when the config is out of range (names the field).
