@@ -4,6 +4,8 @@
 
 #include <numbers>
 
+#include "rect_mask.hpp"
+
 namespace ctxmap::perception {
 namespace {
 
@@ -16,14 +18,7 @@ core::Calibration level_camera() {
   return c;
 }
 
-Mask rect_mask(int x, int y, int w, int h) {
-  Mask m;
-  m.bitmap = cv::Mat::zeros(480, 640, CV_8UC1);
-  m.box = cv::Rect(x, y, w, h);
-  m.bitmap(m.box).setTo(255);
-  m.area = w * h;
-  return m;
-}
+using ctxmap::testing::rect_mask;
 
 TEST(MaskReach, LowestRowsPerColumn) {
   Mask m = rect_mask(10, 20, 5, 30);            // rows 20..49

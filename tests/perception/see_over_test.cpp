@@ -4,17 +4,12 @@
 
 #include <vector>
 
+#include "rect_mask.hpp"
+
 namespace ctxmap::perception {
 namespace {
 
-Mask rect_mask(int x, int y, int w, int h) {
-  Mask m;
-  m.bitmap = cv::Mat::zeros(480, 640, CV_8UC1);
-  m.box = cv::Rect(x, y, w, h);
-  m.bitmap(m.box).setTo(255);
-  m.area = w * h;
-  return m;
-}
+using ctxmap::testing::rect_mask;
 
 ProjectedPoint at(double u, double v) {
   ProjectedPoint p;

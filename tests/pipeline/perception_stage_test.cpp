@@ -22,6 +22,19 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// A fresh run directory holding the SLAM stage's artifacts made from the true poses, as
+// `ctxmap slam --oracle` leaves them (map points, occupancy grid).
+fs::path oracle_slam_run(const io::Recording& rec, const core::Trajectory& poses,
+                         const std::string& prefix) {
+  std::random_device rd;
+  const fs::path run = fs::temp_directory_path() / (prefix + std::to_string(rd()));
+  SlamStageOptions so;
+  so.source = PoseSource::kOracle;
+  so.ground_truth = poses;
+  run_slam_stage(slam::frames_from_recording(rec), so, run);
+  return run;
+}
+
 TEST(PerceptionStage, OracleMasksAndPosesGivePureClusters) {
   const io::Recording rec = io::Recording::open(ctxmap::testing::demo_recording());
   const core::Trajectory poses = ctxmap::testing::true_trajectory(rec);
@@ -75,12 +88,7 @@ TEST(PerceptionStage, OracleMasksAndPosesGivePureClusters) {
 TEST(PerceptionStage, MapPointsAddObservationsKeepClustersPure) {
   const io::Recording rec = io::Recording::open(ctxmap::testing::demo_recording());
   const core::Trajectory poses = ctxmap::testing::true_trajectory(rec);
-  std::random_device rd;
-  const fs::path run = fs::temp_directory_path() / ("ctxmap-mappoints-" + std::to_string(rd()));
-  SlamStageOptions so;
-  so.source = PoseSource::kOracle;
-  so.ground_truth = poses;
-  run_slam_stage(slam::frames_from_recording(rec), so, run);
+  const fs::path run = oracle_slam_run(rec, poses, "ctxmap-mappoints-");
   auto points_and_metrics = [&](bool map_points) {
     PerceptionConfig pc;
     pc.segmentation.backend = "oracle";
@@ -107,12 +115,7 @@ TEST(PerceptionStage, MapPointsAddObservationsKeepClustersPure) {
 TEST(PerceptionStage, PointsBehindAMasksObjectDoNotJoinIt) {
   const io::Recording rec = io::Recording::open(ctxmap::testing::demo_recording());
   const core::Trajectory poses = ctxmap::testing::true_trajectory(rec);
-  std::random_device rd;
-  const fs::path run = fs::temp_directory_path() / ("ctxmap-reach-" + std::to_string(rd()));
-  SlamStageOptions so;
-  so.source = PoseSource::kOracle;
-  so.ground_truth = poses;
-  run_slam_stage(slam::frames_from_recording(rec), so, run);
+  const fs::path run = oracle_slam_run(rec, poses, "ctxmap-reach-");
   auto void_and_object_points = [&](double margin) {
     PerceptionConfig pc;
     pc.behind_object_margin = margin;
@@ -139,12 +142,7 @@ TEST(PerceptionStage, PointsBehindAMasksObjectDoNotJoinIt) {
 TEST(PerceptionStage, MasksWhosePointsFallApartArePieces) {
   const io::Recording rec = io::Recording::open(ctxmap::testing::demo_recording());
   const core::Trajectory poses = ctxmap::testing::true_trajectory(rec);
-  std::random_device rd;
-  const fs::path run = fs::temp_directory_path() / ("ctxmap-pieces-" + std::to_string(rd()));
-  SlamStageOptions so;
-  so.source = PoseSource::kOracle;
-  so.ground_truth = poses;
-  run_slam_stage(slam::frames_from_recording(rec), so, run);
+  const fs::path run = oracle_slam_run(rec, poses, "ctxmap-pieces-");
   // Observations mixing two instances (by the ground truth of their points).
   auto mixed_observations = [&](bool split) {
     PerceptionConfig pc;
