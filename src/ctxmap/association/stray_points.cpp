@@ -52,28 +52,38 @@ std::vector<std::vector<std::size_t>> point_groups(const std::vector<core::Vec2>
   return groups;
 }
 
-std::vector<core::Vec2> drop_stray_points(const std::vector<core::Vec2>& points, double gap,
-                                          double keep_fraction, double max_extent) {
-  if (!(gap > 0) || points.size() < 2) return points;
-  const auto groups = point_groups(points, gap);
-  if (groups.empty()) return {};
+std::vector<std::vector<std::size_t>> kept_groups(const std::vector<core::Vec2>& points, double gap,
+                                                  double keep_fraction, double max_extent) {
+  auto groups = point_groups(points, gap);
+  if (groups.empty()) return groups;
   std::size_t largest = 0;  // the first of the largest groups
   for (std::size_t g = 1; g < groups.size(); ++g)
     if (groups[g].size() > groups[largest].size()) largest = g;
+  const auto largest_size = static_cast<double>(groups[largest].size());
   core::Vec2 centre = core::Vec2::Zero();
   for (std::size_t i : groups[largest]) centre += points[i];
-  centre /= static_cast<double>(groups[largest].size());
+  centre /= largest_size;
   // A group counts when it is big enough and lies wholly within one object's reach of the largest.
-  std::vector<char> keep(points.size(), 0);
-  for (std::size_t g = 0; g < groups.size(); ++g) {
-    bool kept = g == largest || static_cast<double>(groups[g].size()) >=
-                                    keep_fraction * static_cast<double>(groups[largest].size());
-    if (kept && g != largest && max_extent > 0)
+  const auto counts = [&](std::size_t g) {
+    if (g == largest) return true;
+    if (static_cast<double>(groups[g].size()) < keep_fraction * largest_size) return false;
+    if (max_extent > 0)
       for (std::size_t i : groups[g])
-        if ((points[i] - centre).norm() > max_extent) kept = false;
-    if (kept)
-      for (std::size_t i : groups[g]) keep[i] = 1;
-  }
+        if ((points[i] - centre).norm() > max_extent) return false;
+    return true;
+  };
+  std::vector<std::vector<std::size_t>> kept;
+  for (std::size_t g = 0; g < groups.size(); ++g)
+    if (counts(g)) kept.push_back(std::move(groups[g]));
+  return kept;
+}
+
+std::vector<core::Vec2> drop_stray_points(const std::vector<core::Vec2>& points, double gap,
+                                          double keep_fraction, double max_extent) {
+  if (!(gap > 0) || points.size() < 2) return points;
+  std::vector<char> keep(points.size(), 0);
+  for (const auto& g : kept_groups(points, gap, keep_fraction, max_extent))
+    for (std::size_t i : g) keep[i] = 1;
   std::vector<core::Vec2> out;
   out.reserve(points.size());
   for (std::size_t i = 0; i < points.size(); ++i)

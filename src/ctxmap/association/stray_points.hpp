@@ -15,6 +15,11 @@ namespace ctxmap::association {
 std::vector<core::Vec2> drop_stray_points(const std::vector<core::Vec2>& points, double gap,
                                           double keep_fraction, double max_extent);
 
+// The groups drop_stray_points keeps (the largest first among equals always), in point_groups'
+// order. gap must be > 0.
+std::vector<std::vector<std::size_t>> kept_groups(const std::vector<core::Vec2>& points, double gap,
+                                                  double keep_fraction, double max_extent);
+
 // The points split into groups linked by steps of at most `gap` metres: indices into `points`,
 // each group in input order, groups ordered by their first point. Non-finite points join no group.
 std::vector<std::vector<std::size_t>> point_groups(const std::vector<core::Vec2>& points,

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <unordered_map>
 
+#include "ctxmap/association/observation.hpp"
 #include "ctxmap/core/polygon.hpp"
 #include "ctxmap/core/union_find.hpp"
 
@@ -14,30 +15,26 @@ bool has_object(const SemanticPoint& p) {
   return p.instance > 0 && p.class_name != "unknown" && p.class_name != kUnlabeled;
 }
 
-std::int64_t cell_key(std::int64_t cx, std::int64_t cy) {
-  return (cx << 32) ^ (cy & 0xffffffff);
-}
-
 }  // namespace
 
 std::size_t grow_into_unlabeled(std::vector<SemanticPoint>& points, const GrowConfig& config) {
   if (!(config.gap > 0)) return 0;
   const std::size_t n = points.size();
   const auto cell_of = [&](const core::Vec2& p) {
-    return std::pair{static_cast<std::int64_t>(std::floor(p.x() / config.gap)),
-                     static_cast<std::int64_t>(std::floor(p.y() / config.gap))};
+    return std::pair{static_cast<int>(std::floor(p.x() / config.gap)),
+                     static_cast<int>(std::floor(p.y() / config.gap))};
   };
   std::unordered_map<std::int64_t, std::vector<std::size_t>> grid;
   for (std::size_t i = 0; i < n; ++i) {
     if (!points[i].p.allFinite()) continue;
     const auto [cx, cy] = cell_of(points[i].p);
-    grid[cell_key(cx, cy)].push_back(i);
+    grid[association::cell_key(cx, cy)].push_back(i);
   }
   const auto for_neighbours = [&](std::size_t i, auto&& visit) {
     const auto [cx, cy] = cell_of(points[i].p);
-    for (std::int64_t dx = -1; dx <= 1; ++dx)
-      for (std::int64_t dy = -1; dy <= 1; ++dy) {
-        const auto it = grid.find(cell_key(cx + dx, cy + dy));
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy) {
+        const auto it = grid.find(association::cell_key(cx + dx, cy + dy));
         if (it == grid.end()) continue;
         for (std::size_t j : it->second)
           if (j != i && (points[i].p - points[j].p).norm() <= config.gap) visit(j);

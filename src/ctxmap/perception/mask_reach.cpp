@@ -21,22 +21,35 @@ std::vector<int> lowest_rows(const Mask& mask) {
   return rows;
 }
 
-bool object_stands_in_front(const std::vector<int>& mask_lowest_rows, const core::Vec3& p_base,
-                            const core::Calibration& calibration, const MaskReachTest& test) {
-  if (!(test.margin > 0.0)) return false;
+std::optional<std::array<int, 2>> floor_pixel_in_front(const core::Vec3& p_base,
+                                                       const core::Calibration& calibration,
+                                                       double margin) {
+  if (!(margin > 0.0)) return std::nullopt;
   const core::Iso3 optical_from_base = calibration.optical_from_base();
   const core::Vec3 eye = optical_from_base.inverse().translation();
   const core::Vec2 toward_camera(eye.x() - p_base.x(), eye.y() - p_base.y());
   const double distance = toward_camera.norm();
-  if (!(distance > test.margin)) return false;
-  const core::Vec2 ahead = p_base.head<2>() + toward_camera * (test.margin / distance);
-  const core::Vec3 floor_ahead(ahead.x(), ahead.y(), 0.0);
-  const auto pixel = calibration.camera.project(optical_from_base * floor_ahead);
-  if (!pixel || !calibration.camera.contains(*pixel)) return false;
-  const int u = static_cast<int>(std::floor(pixel->x() + 0.5));
-  const int v = static_cast<int>(std::floor(pixel->y() + 0.5));
+  if (!(distance > margin)) return std::nullopt;
+  const core::Vec2 ahead = p_base.head<2>() + toward_camera * (margin / distance);
+  const auto pixel =
+      calibration.camera.project(optical_from_base * core::Vec3(ahead.x(), ahead.y(), 0.0));
+  if (!pixel || !calibration.camera.contains(*pixel)) return std::nullopt;
+  return std::array<int, 2>{static_cast<int>(std::floor(pixel->x() + 0.5)),
+                            static_cast<int>(std::floor(pixel->y() + 0.5))};
+}
+
+bool mask_reaches_below(const std::vector<int>& mask_lowest_rows,
+                        const std::optional<std::array<int, 2>>& floor_pixel, int tolerance_px) {
+  if (!floor_pixel) return false;
+  const auto [u, v] = *floor_pixel;
   if (u < 0 || static_cast<std::size_t>(u) >= mask_lowest_rows.size()) return false;
-  return mask_lowest_rows[static_cast<std::size_t>(u)] > v + test.tolerance_px;
+  return mask_lowest_rows[static_cast<std::size_t>(u)] > v + tolerance_px;
+}
+
+bool object_stands_in_front(const std::vector<int>& mask_lowest_rows, const core::Vec3& p_base,
+                            const core::Calibration& calibration, const MaskReachTest& test) {
+  return mask_reaches_below(
+      mask_lowest_rows, floor_pixel_in_front(p_base, calibration, test.margin), test.tolerance_px);
 }
 
 }  // namespace ctxmap::perception

@@ -7,6 +7,8 @@
 // wall seen past the edge of a mask, or the back of a pallet jack under the pallet it carries. The
 // surface test (projection.hpp) cannot know this for objects the laser sees through or over.
 
+#include <array>
+#include <optional>
 #include <vector>
 
 #include "ctxmap/core/calibration.hpp"
@@ -31,5 +33,15 @@ struct MaskReachTest {
 // evidence either way) or when p_base is within margin of the camera horizontally.
 bool object_stands_in_front(const std::vector<int>& mask_lowest_rows, const core::Vec3& p_base,
                             const core::Calibration& calibration, const MaskReachTest& test);
+
+// The two halves of object_stands_in_front, for a point tested against several masks: the pixel
+// (u, v) where the floor `margin` in front of p_base shows, which depends on the point alone, or
+// nothing when it is not in the image (or p_base is within margin of the camera); and whether a
+// mask holds a pixel more than tolerance_px rows below it in that column.
+std::optional<std::array<int, 2>> floor_pixel_in_front(const core::Vec3& p_base,
+                                                       const core::Calibration& calibration,
+                                                       double margin);
+bool mask_reaches_below(const std::vector<int>& mask_lowest_rows,
+                        const std::optional<std::array<int, 2>>& floor_pixel, int tolerance_px);
 
 }  // namespace ctxmap::perception

@@ -4,11 +4,13 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "ctxmap/association/footprint.hpp"
 #include "ctxmap/association/stray_points.hpp"
@@ -37,7 +39,11 @@ std::string stem(int index) {
   return fmt::format("{:06d}", index);
 }
 
-int majority(const std::map<int, int>& votes) {
+// The most frequent known instance (>= 0; ties: the smaller id), or -1 when none is known.
+int majority(const std::vector<int>& instances) {
+  std::map<int, int> votes;
+  for (int id : instances)
+    if (id >= 0) ++votes[id];
   int best = -1, count = 0;
   for (const auto& [id, n] : votes)
     if (n > count) best = id, count = n;
@@ -111,27 +117,22 @@ std::vector<association::Observation> split_into_pieces(association::Observation
                                                         const std::vector<int>& columns,
                                                         const PerceptionConfig& config) {
   if (!splits_masks(config) || !(config.split_gap > 0)) return {std::move(whole)};
-  const auto groups = association::point_groups(whole.points, config.split_gap);
-  std::size_t largest = 0;
-  for (const auto& g : groups) largest = std::max(largest, g.size());
-  const auto is_piece = [&](const std::vector<std::size_t>& g) {
-    return static_cast<double>(g.size()) >= config.split_keep * static_cast<double>(largest);
-  };
-  if (std::count_if(groups.begin(), groups.end(), is_piece) < 2) return {std::move(whole)};
+  const auto groups =
+      association::kept_groups(whole.points, config.split_gap, config.split_keep, 0.0);
+  if (groups.size() < 2) return {std::move(whole)};
   std::vector<association::Observation> pieces;
   for (const auto& g : groups) {
-    if (!is_piece(g)) continue;
     association::Observation piece = whole;
     piece.points.clear();
     piece.columns = {std::numeric_limits<int>::max(), std::numeric_limits<int>::min()};
-    std::map<int, int> votes;
+    std::vector<int> piece_gt;
     for (std::size_t i : g) {
       piece.points.push_back(whole.points[i]);
-      if (gt[i] >= 0) ++votes[gt[i]];
+      piece_gt.push_back(gt[i]);
       piece.columns = {std::min(piece.columns[0], columns[i]),
                        std::max(piece.columns[1], columns[i])};
     }
-    piece.gt_instance = majority(votes);
+    piece.gt_instance = majority(piece_gt);
     pieces.push_back(std::move(piece));
   }
   return pieces;
@@ -254,37 +255,35 @@ SegmentStageSummary run_segment_stage(const io::Recording& rec, const core::Traj
       r.before = perception::correspondence_accuracy(scan, gt, calib.camera, false);
       r.after = perception::correspondence_accuracy(scan, gt, calib.camera, true);
     }
-    // A mask holds a point only when its object does not stand in front of it (mask_reach.hpp).
-    const perception::MaskReachTest reach{config.behind_object_margin, 1};
+    // Each kept point joins the masks holding its pixel, except those whose object stands in front
+    // of it (mask_reach.hpp); a mask's points, in the map frame through the frame's pose, are its
+    // observation.
     std::vector<std::vector<int>> mask_bottoms;
     if (config.behind_object_margin > 0.0)
       for (const auto& mask : masks.masks) mask_bottoms.push_back(perception::lowest_rows(mask));
-    const auto mask_sees = [&](std::size_t m, const perception::ProjectedPoint& p) {
-      return mask_bottoms.empty() ||
-             !perception::object_stands_in_front(mask_bottoms[m], p.point.p_base, calib, reach);
-    };
-    // Each kept point joins the masks holding its pixel; a mask's points, in the map frame through
-    // the frame's pose, are its observation.
     const core::Vec2 viewpoint =
         pose.apply(core::Vec2(calib.base_to_camera.x, calib.base_to_camera.y));
     std::vector<association::Observation> obs(masks.masks.size());
-    std::vector<std::map<int, int>> votes(obs.size());
     std::vector<std::vector<int>> point_gt(obs.size()), point_column(obs.size());
     std::string csv = "laser,beam,u,v,depth,kept,mask\n";
     for (const auto& p : projected) {
       if (p.point.laser < 0 && !p.kept) continue;  // a map point the camera does not see
       int first_mask = -1;
       if (p.kept) {
+        // Where the floor in front of the point shows depends on the point alone.
+        const auto floor = mask_bottoms.empty()
+                               ? std::nullopt
+                               : perception::floor_pixel_in_front(p.point.p_base, calib,
+                                                                  config.behind_object_margin);
         for (std::size_t m = 0; m < obs.size(); ++m) {
           const perception::Mask& mask = masks.masks[m];
           if (mask.bitmap.size() != image.size() || !perception::mask_holds(mask, p.pixel))
             continue;
-          if (!mask_sees(m, p)) continue;
+          if (floor && perception::mask_reaches_below(mask_bottoms[m], floor, 1)) continue;
           if (first_mask < 0) first_mask = static_cast<int>(m);
           obs[m].points.push_back(
               p.point.laser < 0 ? map_points[static_cast<std::size_t>(p.point.beam)].p
                                 : pose.apply(core::Vec2(p.point.p_base.x(), p.point.p_base.y())));
-          if (p.point.gt_instance >= 0) ++votes[m][p.point.gt_instance];
           point_gt[m].push_back(p.point.gt_instance);
           point_column[m].push_back(static_cast<int>(std::floor(p.pixel.x() + 0.5)));
         }
@@ -296,7 +295,7 @@ SegmentStageSummary run_segment_stage(const io::Recording& rec, const core::Traj
       if (obs[m].points.empty()) continue;
       obs[m].frame = rec.frames()[f].index;
       obs[m].mask = static_cast<int>(m);
-      obs[m].gt_instance = majority(votes[m]);
+      obs[m].gt_instance = majority(point_gt[m]);
       obs[m].viewpoint = viewpoint;
       for (auto& piece : split_into_pieces(obs[m], point_gt[m], point_column[m], config))
         r.observations.push_back(std::move(piece));

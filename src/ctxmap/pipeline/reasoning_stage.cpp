@@ -84,12 +84,11 @@ struct ShownMask {
 
 ShownMask shown_mask(const perception::Mask& m, const perception::Rle& rle,
                      const std::array<int, 2>& columns, int padding_px) {
-  ShownMask s{perception::decode_rle(rle), m.box};
-  if (columns[0] < 0) return s;
-  const cv::Rect box = perception::keep_columns(s.bitmap, columns[0], columns[1], padding_px);
-  if (box.area() == 0) return {perception::decode_rle(rle), m.box};  // nothing there: the mask
-  s.box = box;
-  return s;
+  ShownMask whole{perception::decode_rle(rle), m.box};
+  if (columns[0] < 0) return whole;
+  ShownMask piece{whole.bitmap.clone(), {}};
+  piece.box = perception::keep_columns(piece.bitmap, columns[0], columns[1], padding_px);
+  return piece.box.area() > 0 ? piece : whole;  // nothing there: the whole mask
 }
 
 struct ViewUsed {
