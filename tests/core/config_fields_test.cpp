@@ -328,6 +328,79 @@ TEST(ConfigFields, LoadYamlFile) {
   EXPECT_EQ(missing.location().file, "/nonexistent/ctxmap/none.yaml");
 }
 
+struct Bounded {
+  double resolution = 0.05;
+  int workers = 4;
+  double jitter = 0.2;
+  std::string url = "http://localhost";
+  Inner inner;
+};
+
+template <class V>
+void visit_fields(V& v, Bounded& c) {
+  v.field("resolution", c.resolution, "cell size [m]", above(0.0));
+  v.field("workers", c.workers, "threads", at_least(1));
+  v.field("jitter", c.jitter, "fraction", in_range(0.0, 1.0));
+  v.field("url", c.url, "where");
+  v.rule("url", c.url.starts_with("http://"), "must start with http://");
+  v.section("inner", c.inner, "nested");
+}
+
+TEST(ConfigFields, BoundsNameFileLineAndKey) {
+  Bounded b;
+  const Error zero =
+      expect_error([&] { read_yaml(YAML::Load("workers: 2\nresolution: 0\n"), b, "b.yaml"); });
+  EXPECT_EQ(zero.location().file, "b.yaml");
+  EXPECT_EQ(zero.location().line, 2);
+  EXPECT_EQ(zero.location().field, "resolution");
+  EXPECT_EQ(zero.message(), "must be > 0 (got 0)");
+  const Error neg = expect_error([&] { read_yaml(YAML::Load("workers: -3\n"), b, "b.yaml"); });
+  EXPECT_EQ(neg.message(), "must be >= 1 (got -3)");
+  const Error out = expect_error([&] { read_yaml(YAML::Load("jitter: 1.5\n"), b, "b.yaml"); });
+  EXPECT_EQ(out.message(), "must be in [0, 1] (got 1.5)");
+  const Error rule =
+      expect_error([&] { read_yaml(YAML::Load("\nurl: file:///etc/passwd\n"), b, "b.yaml"); });
+  EXPECT_EQ(rule.location().line, 2);
+  EXPECT_EQ(rule.location().field, "url");
+  EXPECT_EQ(rule.message(), "must start with http://");
+  // Values inside the bounds land.
+  read_yaml(YAML::Load("workers: 1\njitter: 1\nresolution: 0.1\n"), b, "b.yaml");
+  EXPECT_EQ(b.workers, 1);
+  EXPECT_DOUBLE_EQ(b.jitter, 1.0);
+}
+
+TEST(ConfigFields, ValidateGivesTheReadersMessageWithoutTheFile) {
+  Bounded b;
+  EXPECT_NO_THROW(validate(b, "sec"));
+  b.workers = 0;
+  const Error e = expect_error([&] { validate(b, "sec"); });
+  EXPECT_EQ(e.location().field, "sec.workers");
+  EXPECT_EQ(e.message(), "must be >= 1 (got 0)");
+  EXPECT_TRUE(e.location().file.empty());
+  b.workers = 1;
+  b.url = "ftp://x";
+  EXPECT_EQ(expect_error([&] { validate(b); }).location().field, "url");
+  b.url = "http://x";
+  b.inner.mode = "slow";  // a choice set in code
+  EXPECT_EQ(expect_error([&] { validate(b); }).location().field, "inner.mode");
+}
+
+TEST(ConfigFields, DuplicateKeyIsAnError) {
+  Bounded b;
+  const Error e = expect_error(
+      [&] { read_yaml(YAML::Load("workers: 2\njitter: 0.1\nworkers: 3\n"), b, "d.yaml"); });
+  EXPECT_EQ(e.location().line, 3);
+  EXPECT_EQ(e.location().field, "workers");
+  EXPECT_EQ(e.message(), "duplicate key");
+}
+
+TEST(ConfigFields, DefaultsPrinterNamesTheBounds) {
+  const std::string text = describe_defaults(Bounded{});
+  EXPECT_NE(text.find("resolution: 0.05  # cell size [m] (must be > 0)"), std::string::npos)
+      << text;
+  EXPECT_NE(text.find("(must be in [0, 1])"), std::string::npos) << text;
+}
+
 TEST(Error, FormatsKnownParts) {
   EXPECT_EQ(format_error("boom", {}), "boom");
   EXPECT_EQ(format_error("boom", {"a.yaml", 0, ""}), "a.yaml: boom");

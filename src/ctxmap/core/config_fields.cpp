@@ -26,9 +26,35 @@ void YamlReader::choice(std::string_view key, std::string& value,
        "'" + parsed + "' is not one of: " + allowed);
 }
 
+std::string Bounds::describe() const {
+  auto num = [](double v) {
+    std::ostringstream o;
+    o << v;
+    return o.str();
+  };
+  const bool has_lo = std::isfinite(lo), has_hi = std::isfinite(hi);
+  if (has_lo && has_hi)
+    return "in " + std::string(lo_open ? "(" : "[") + num(lo) + ", " + num(hi) +
+           (hi_open ? ")" : "]");
+  if (has_lo) return (lo_open ? "> " : ">= ") + num(lo);
+  if (has_hi) return (hi_open ? "< " : "<= ") + num(hi);
+  return "any number";
+}
+
+void YamlReader::rule(std::string_view key, bool holds, const std::string& message) const {
+  if (holds) return;
+  const std::string k(key);
+  const YAML::Node child = node_[k];
+  fail(child ? child : node_, file_, path_.empty() ? k : path_ + "." + k, message);
+}
+
 void YamlReader::finish() const {
+  std::set<std::string> keys;
   for (const auto& kv : node_) {
     const std::string key = kv.first.Scalar();
+    // yaml-cpp keeps the first of two equal keys and drops the second without a word.
+    if (!keys.insert(key).second)
+      fail(kv.first, file_, path_.empty() ? key : path_ + "." + key, "duplicate key");
     if (!seen_.count(key)) {
       // Name the known keys: a typo is far easier to fix when the right spelling is in the message.
       std::string known;

@@ -10,11 +10,21 @@
 //     v.list("objects", c.objects, "objects in the scene"); // std::vector of such structs
 //   }
 // Fields are optional unless declared with v.required(...): a missing key keeps the default.
+//
+// Admissible values are declared with the field, so a bad value is caught where it is read (the
+// error names file, line and key) and, by core::validate(), in a struct built in code (the same
+// message without the file):
+//     v.field("resolution", c.resolution, "cell size [m]", core::above(0.0));
+//     v.field("jitter", c.jitter, "fraction of the delay", core::in_range(0.0, 1.0));
+//     v.rule("base_url", starts_with_http(c.base_url), "must start with http:// or https://");
+// A rule is checked where it stands among the fields, so it goes after every field it reads.
 
 #include <yaml-cpp/yaml.h>
 
 #include <array>
+#include <cmath>
 #include <concepts>
+#include <limits>
 #include <initializer_list>
 #include <set>
 #include <sstream>
@@ -35,6 +45,37 @@ void visit_fields(V& v, XyzRpy& p) {
   v.field("roll", p.roll, "[rad]");
   v.field("pitch", p.pitch, "[rad]; positive tilts the x axis down");
   v.field("yaw", p.yaw, "[rad]");
+}
+
+// The closed or open interval a numeric field must lie in.
+struct Bounds {
+  double lo = -std::numeric_limits<double>::infinity();
+  double hi = std::numeric_limits<double>::infinity();
+  bool lo_open = false;
+  bool hi_open = false;
+
+  bool holds(double v) const {
+    return (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
+  }
+  // "> 0", ">= 1", "in [0, 1]": what follows "must be".
+  std::string describe() const;
+};
+inline Bounds at_least(double lo) { return {lo, std::numeric_limits<double>::infinity()}; }
+inline Bounds above(double lo) { return {lo, std::numeric_limits<double>::infinity(), true}; }
+inline Bounds in_range(double lo, double hi) { return {lo, hi}; }
+
+// Why a numeric value breaks its bounds, or empty when it does not.
+template <class T>
+std::string bounds_violation(const T& value, const Bounds& b) {
+  if constexpr (std::is_arithmetic_v<T> && !std::same_as<T, bool>) {
+    if (b.holds(static_cast<double>(value))) return {};
+    std::ostringstream got;
+    got << value;
+    return b.describe() + " (got " + got.str() + ")";
+  } else {
+    static_assert(std::is_arithmetic_v<T>, "bounds apply to numeric fields");
+    return {};
+  }
 }
 
 class YamlReader;
@@ -66,11 +107,18 @@ class YamlReader {
     read(key, value, false);
   }
   template <class T>
+  void field(std::string_view key, T& value, std::string_view /*doc*/, const Bounds& bounds) {
+    read(key, value, false);
+    check_bounds(key, value, bounds);
+  }
+  template <class T>
   void required(std::string_view key, T& value, std::string_view /*doc*/) {
     read(key, value, true);
   }
   void choice(std::string_view key, std::string& value, std::initializer_list<const char*> options,
               std::string_view /*doc*/);
+  // A condition on the fields read so far; `key` names the field the error points at.
+  void rule(std::string_view key, bool holds, const std::string& message) const;
   template <class T>
   void section(std::string_view key, T& value, std::string_view /*doc*/) {
     read(key, value, false);
@@ -80,7 +128,7 @@ class YamlReader {
     read(key, value, false);
   }
 
-  // Throws naming the first key that no visit_fields declared.
+  // Throws naming the first key that no visit_fields declared, or that the mapping repeats.
   void finish() const;
 
   // Parses one node into any supported type; path names it in errors.
@@ -92,6 +140,14 @@ class YamlReader {
                                 const std::string& path, const std::string& message);
 
  private:
+  template <class T>
+  void check_bounds(std::string_view key, const T& value, const Bounds& bounds) const {
+    const std::string why = bounds_violation(value, bounds);
+    if (why.empty()) return;
+    const std::string k(key);
+    const YAML::Node child = node_[k];
+    fail(child ? child : node_, file_, path_.empty() ? k : path_ + "." + k, "must be " + why);
+  }
   template <class T>
   void read(std::string_view key, T& value, bool is_required) {
     const std::string k(key);
@@ -170,9 +226,14 @@ class DefaultsPrinter {
     emit(key, value, doc);
   }
   template <class T>
+  void field(std::string_view key, T& value, std::string_view doc, const Bounds& bounds) {
+    emit(key, value, std::string(doc) + " (must be " + bounds.describe() + ")");
+  }
+  template <class T>
   void required(std::string_view key, T& value, std::string_view doc) {
     emit(key, value, std::string(doc) + " (required)");
   }
+  void rule(std::string_view, bool, const std::string&) const {}
   void choice(std::string_view key, std::string& value, std::initializer_list<const char*> options,
               std::string_view doc);
   template <class T>
@@ -244,6 +305,10 @@ class YamlWriter {
     put(key, value);
   }
   template <class T>
+  void field(std::string_view key, T& value, std::string_view, const Bounds&) {
+    put(key, value);
+  }
+  template <class T>
   void required(std::string_view key, T& value, std::string_view) {
     put(key, value);
   }
@@ -251,6 +316,7 @@ class YamlWriter {
               std::string_view) {
     put(key, value);
   }
+  void rule(std::string_view, bool, const std::string&) const {}
   template <class T>
   void section(std::string_view key, T& value, std::string_view) {
     put(key, value);
@@ -287,6 +353,62 @@ class YamlWriter {
 template <class T>
 YAML::Node to_yaml(T config) {
   return YamlWriter::to_node(config);
+}
+
+// Checks every bound, choice and rule of a struct built in code: the errors YamlReader gives for a
+// file, naming the dotted key (prefixed by `path`) but no file.
+class ConfigValidator {
+ public:
+  explicit ConfigValidator(std::string path) : path_(std::move(path)) {}
+  template <class T>
+  void field(std::string_view key, T& value, std::string_view doc) {
+    if constexpr (Visitable<T>) section(key, value, doc);
+  }
+  template <class T>
+  void field(std::string_view key, T& value, std::string_view, const Bounds& bounds) {
+    const std::string why = bounds_violation(value, bounds);
+    if (!why.empty()) throw Error("must be " + why, {"", 0, join(key)});
+  }
+  template <class T>
+  void required(std::string_view key, T& value, std::string_view doc) {
+    field(key, value, doc);
+  }
+  void choice(std::string_view key, std::string& value, std::initializer_list<const char*> options,
+              std::string_view) const {
+    for (const char* o : options)
+      if (value == o) return;
+    throw Error("'" + value + "' is not one of the allowed values", {"", 0, join(key)});
+  }
+  template <class T>
+  void section(std::string_view key, T& value, std::string_view) {
+    ConfigValidator sub(join(key));
+    visit_fields(sub, value);
+  }
+  template <class T>
+  void list(std::string_view key, std::vector<T>& value, std::string_view) {
+    if constexpr (Visitable<T>)
+      for (std::size_t i = 0; i < value.size(); ++i) {
+        ConfigValidator sub(join(key) + "[" + std::to_string(i) + "]");
+        visit_fields(sub, value[i]);
+      }
+  }
+  void rule(std::string_view key, bool holds, const std::string& message) const {
+    if (!holds) throw Error(message, {"", 0, join(key)});
+  }
+
+ private:
+  std::string join(std::string_view key) const {
+    return path_.empty() ? std::string(key) : path_ + "." + std::string(key);
+  }
+  std::string path_;
+};
+
+// Throws core::Error naming the first field of `config` (under `path`) that breaks its bounds,
+// choices or rules.
+template <class T>
+void validate(T config, const std::string& path = "") {
+  ConfigValidator v(path);
+  visit_fields(v, config);
 }
 
 }  // namespace ctxmap::core
