@@ -7,6 +7,10 @@
 
 namespace ctxmap::core {
 
+// The class name of an object no one could name: the VLM's fallback answer, and the class of map
+// points whose object has no usable answer.
+inline constexpr std::string_view kUnknownClass = "unknown";
+
 enum class Movability { kUnknown = 0, kImmovable = 1, kMovable = 2, kMobile = 3 };
 
 std::string_view to_string(Movability m);
