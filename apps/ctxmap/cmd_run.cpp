@@ -43,6 +43,12 @@ void register_run(CLI::App& app) {
         "\nrun: wrote {0}/semantic_map.{{ply,csv,png}}, {0}/movability_map.png, {0}/objects.json, "
         "{0}/run_summary.json\n",
         args->out);
+    // The map is written, but a stage whose work is not final must not pass for success.
+    for (const auto& r : reports)
+      if (!r.incomplete.empty())
+        throw core::Error(fmt::format("stage {} is incomplete: {}; run the same command again to "
+                                      "retry what failed",
+                                      r.name, r.incomplete));
   });
 
   auto eargs = std::make_shared<Args>();

@@ -3,22 +3,18 @@
 #include <fmt/format.h>
 #include <yaml-cpp/yaml.h>
 
-#include <algorithm>
 #include <chrono>
-#include <functional>
-#include <iostream>
-#include <map>
 
 #include "ctxmap/core/error.hpp"
 #include "ctxmap/io/atomic_write.hpp"
 #include "ctxmap/io/poses_csv.hpp"
 #include "ctxmap/io/recording.hpp"
+#include "ctxmap/io/recording_files.hpp"
 #include "ctxmap/pipeline/eval_stage.hpp"
 #include "ctxmap/pipeline/fusion_stage.hpp"
 #include "ctxmap/pipeline/perception_stage.hpp"
 #include "ctxmap/pipeline/reasoning_stage.hpp"
 #include "ctxmap/pipeline/slam_stage.hpp"
-#include "ctxmap/reasoning/sha256.hpp"
 #include "ctxmap/slam/input.hpp"
 
 namespace ctxmap::pipeline {
@@ -29,251 +25,217 @@ using nlohmann::json;
 namespace {
 
 template <class T>
-std::string section_yaml(const T& section) {
-  return YAML::Dump(core::to_yaml(section));
+std::string section_yaml(const char* name, const T& section) {
+  YAML::Node n;
+  n[name] = core::to_yaml(section);
+  return YAML::Dump(n) + "\n";
 }
 
-// Relative path -> SHA-256 of the contents; "missing" for an absent file.
-std::map<std::string, std::string> hash_files(const fs::path& base,
-                                              const std::vector<fs::path>& files) {
-  std::map<std::string, std::string> out;
-  for (const auto& f : files) {
-    const fs::path p = f.is_absolute() ? f : base / f;
-    std::error_code ec;
-    out[f.string()] =
-        fs::is_regular_file(p, ec) ? reasoning::sha256_hex(io::read_file(p)) : "missing";
-  }
-  return out;
-}
-
-// Every regular file under `dir` (relative to `base`), sorted: a stage's per-frame artifacts.
-std::vector<fs::path> files_under(const fs::path& base, const std::string& dir) {
-  std::vector<fs::path> out;
-  std::error_code ec;
-  if (!fs::is_directory(base / dir, ec)) return out;
-  for (const auto& e : fs::recursive_directory_iterator(base / dir))
-    if (e.is_regular_file()) out.push_back(fs::relative(e.path(), base));
-  std::sort(out.begin(), out.end());
-  return out;
-}
-
-struct Stage {
-  std::string name;
-  std::string config;                     // the stage's configuration, as YAML
-  std::vector<fs::path> inputs;           // relative to the run directory, or absolute
-  std::vector<std::string> input_dirs;    // every file below them (listed when the stage comes up)
-  std::vector<std::string> output_files;  // relative to the run directory
-  std::vector<std::string> output_dirs;   // every file below them is an output too
-  std::function<json()> run;
+// What every stage closure needs; the stages hold references to it.
+struct RunContext {
+  const io::Recording& rec;
+  const fs::path& out;
+  const PipelineConfig& config;
+  const RunOptions& options;
+  bool has_gt = false;
 };
 
-bool up_to_date(const fs::path& out, const Stage& stage, const std::string& config_sha,
-                const std::map<std::string, std::string>& inputs) {
-  const fs::path manifest = out / "stages" / (stage.name + ".json");
-  std::error_code ec;
-  if (!fs::exists(manifest, ec)) return false;
-  try {
-    const json m = json::parse(io::read_file(manifest));
-    if (m.value("format", "") != "ctxmap-stage" || m.value("config_sha256", "") != config_sha)
-      return false;
-    if (m.at("inputs").get<std::map<std::string, std::string>>() != inputs) return false;
-    // Every output as it was written: a missing, truncated or edited artifact means redo.
-    const auto outputs = m.at("outputs").get<std::map<std::string, std::string>>();
-    std::vector<fs::path> files;
-    for (const auto& [f, h] : outputs) files.emplace_back(f);
-    return hash_files(out, files) == outputs && !outputs.empty();
-  } catch (const std::exception&) {
-    return false;  // an unreadable manifest is no proof of anything
+// MERGE: replaced by io::true_trajectory and reason_stage_resources from the other branches.
+core::Trajectory true_trajectory_tmp(const io::Recording& rec) {
+  core::Trajectory gt;
+  for (std::size_t i = 0; i < rec.frames().size(); ++i)
+    gt.push_back({rec.frames()[i].index, rec.frames()[i].stamp_ns, rec.ground_truth()->poses[i]});
+  return gt;
+}
+std::vector<fs::path> reason_stage_resources_tmp(const ReasoningConfig& c) {
+  const fs::path dir = c.prompts_dir.empty() ? fs::path(CTXMAP_PROMPTS_DIR) : fs::path(c.prompts_dir);
+  return {fs::absolute(dir / (c.prompt + "_json.txt")), fs::absolute(dir / "ontology.yaml")};
+}
+
+std::vector<fs::path> recording_inputs(const RunContext& c, io::RecordingParts parts) {
+  parts.ground_truth = parts.ground_truth && c.has_gt;
+  return io::recording_files(c.rec, parts);
+}
+
+Stage slam_stage(const RunContext& c) {
+  Stage s{"slam", {}, {"poses.csv", "gm_points.csv", "map.yaml", "map.pgm"}, {}, {}};
+  s.inputs.config = section_yaml("slam", c.config.slam) + section_yaml("map", c.config.map) +
+                    (c.options.oracle_poses ? "poses: oracle\n" : "poses: slam\n");
+  // Ground truth: the oracle's poses, and the truth drawn in map.png for comparison.
+  s.inputs.recording_files = recording_inputs(c, {.scans = true, .ground_truth = true});
+  s.run = [&c] {
+    SlamStageOptions o;
+    o.slam = c.config.slam;
+    o.grid = c.config.map;
+    if (c.has_gt) o.ground_truth = true_trajectory_tmp(c.rec);
+    if (c.options.oracle_poses) o.source = PoseSource::kOracle;
+    const auto r = run_slam_stage(slam::frames_from_recording(c.rec), o, c.out);
+    return StageOutcome{{{"frames", r.frames},
+                         {"integrated", r.integrated},
+                         {"gm_points", r.gm_points},
+                         {"source", r.source}}};
+  };
+  return s;
+}
+
+Stage segment_stage(const RunContext& c) {
+  Stage s{"segment", {}, {"keyframes.csv", "observations.json"}, {"masks", "correspondences"}, {}};
+  s.inputs.config = section_yaml("perception", c.config.perception);
+  s.inputs.run_files = {"poses.csv", "gm_points.csv"};
+  // Ground truth labels the map points and the observations (stage metrics, oracles).
+  s.inputs.recording_files =
+      recording_inputs(c, {.scans = true, .images = true, .ground_truth = true});
+  s.run = [&c] {
+    std::vector<slam::LaserFrame> frames(c.rec.frames().size());
+    for (std::size_t i = 0; i < frames.size(); ++i) {
+      frames[i].index = c.rec.frames()[i].index;
+      frames[i].stamp_ns = c.rec.frames()[i].stamp_ns;
+    }
+    const auto poses = poses_for_frames(frames, io::read_trajectory(c.out / "poses.csv"),
+                                        (c.out / "poses.csv").string());
+    const auto r = run_segment_stage(c.rec, poses, c.config.perception, c.out);
+    json j = {{"keyframes", r.keyframes}, {"masks", r.masks}, {"observations", r.observations}};
+    if (r.mask_quality) {
+      j["mask_quality"] = *r.mask_quality;
+      j["correspondence_filter"] = *r.correspondence_after;
+    }
+    return StageOutcome{j};
+  };
+  return s;
+}
+
+Stage cluster_stage(const RunContext& c) {
+  Stage s{"cluster", {}, {"clusters.json"}, {}, {}};
+  s.inputs.config = section_yaml("association", c.config.association);
+  s.inputs.run_files = {"observations.json", "map.yaml", "map.pgm"};
+  s.run = [&c] {
+    const auto r = run_cluster_stage(c.config.association, c.out);
+    json j = {{"observations", r.observations}, {"clusters", r.clusters}};
+    if (r.metrics) {
+      j["purity"] = r.metrics->purity;
+      j["instances_recovered"] = r.metrics->instances_recovered;
+    }
+    return StageOutcome{j};
+  };
+  return s;
+}
+
+Stage reason_stage(const RunContext& c) {
+  Stage s{"reason", {}, {"reasoning.jsonl", "reasoning_summary.json"}, {}, {}};
+  s.inputs.config = section_yaml("reasoning", c.config.reasoning);
+  s.inputs.run_files = {"clusters.json", "observations.json"};
+  s.inputs.run_dirs = {"masks"};
+  // The oracle answers from the ground truth's objects.
+  s.inputs.recording_files = recording_inputs(
+      c, {.images = true, .ground_truth = c.config.reasoning.backend.backend == "oracle"});
+  s.inputs.resources = reason_stage_resources_tmp(c.config.reasoning);
+  s.run = [&c] {
+    const auto r = run_reason_stage(c.rec, c.config.reasoning, c.out);
+    StageOutcome o{{{"objects", r.objects},
+                    {"answered", r.answered},
+                    {"unknown", r.unknown},
+                    {"failed", r.failed},
+                    {"cache_hits", r.cache_hits},
+                    {"requests", r.requests}}};
+    if (r.failed > 0)
+      o.incomplete = fmt::format("{} of {} objects got no answer (reasoning.jsonl says why)",
+                                 r.failed, r.objects);
+    return o;
+  };
+  return s;
+}
+
+Stage fuse_stage(const RunContext& c) {
+  Stage s{"fuse",
+          {},
+          {"semantic_map.ply", "semantic_map.csv", "objects.json", "semantic_map.png",
+           "movability_map.png"},
+          {},
+          {}};
+  const bool oracle = c.options.oracle_fusion;
+  const bool truth_attributes = oracle && c.config.reasoning.backend.backend == "oracle";
+  s.inputs.config = section_yaml("fusion", c.config.fusion) +
+                    (oracle ? section_yaml("eval", c.config.eval) + "oracle: true\n" : "") +
+                    (truth_attributes ? "truth attributes: true\n" : "");
+  s.inputs.run_files = {"gm_points.csv", "clusters.json", "observations.json", "reasoning.jsonl",
+                        "map.yaml",      "map.pgm"};
+  if (oracle) {
+    s.inputs.run_files.emplace_back("poses.csv");
+    s.inputs.recording_files = recording_inputs(c, {.ground_truth = true});
   }
+  s.run = [&c, oracle, truth_attributes] {
+    const auto r = run_fuse_stage(c.config.fusion, c.out, oracle ? &c.rec : nullptr,
+                                  truth_attributes);
+    return StageOutcome{
+        {{"points", r.points}, {"labelled_points", r.labelled_points}, {"objects", r.objects}}};
+  };
+  return s;
+}
+
+Stage eval_stage(const RunContext& c) {
+  Stage s{"eval",
+          {},
+          {"metrics.json", "metrics.md", "semantic_map_gt.csv", "semantic_map_vs_gt.png",
+           "movability_map_vs_gt.png"},
+          {},
+          {}};
+  s.inputs.config = section_yaml("eval", c.config.eval);
+  s.inputs.run_files = {"semantic_map.csv", "poses.csv", "map.yaml", "map.pgm"};
+  // Beam ids settle overlapping footprints, so the scans' ground truth counts too.
+  s.inputs.recording_files = recording_inputs(c, {.ground_truth = true});
+  s.run = [&c] {
+    const json m = run_eval_stage(c.rec, c.config.eval, c.out).metrics;
+    return StageOutcome{{{"miou", m.at("miou")},
+                         {"macc", m.at("macc")},
+                         {"pq", m.at("pq")},
+                         {"sq", m.at("sq")},
+                         {"rq", m.at("rq")}}};
+  };
+  return s;
+}
+
+void write_run_summary(const fs::path& recording_dir, const fs::path& out,
+                       const std::vector<StageReport>& reports, double wall_s) {
+  json list = json::array();
+  for (const auto& r : reports) {
+    json entry = {
+        {"stage", r.name}, {"skipped", r.skipped}, {"wall_s", r.wall_s}, {"summary", r.summary}};
+    if (!r.incomplete.empty()) entry["incomplete"] = r.incomplete;
+    list.push_back(std::move(entry));
+  }
+  const json summary = {{"format", "ctxmap-run-summary"},
+                        {"format_version", 1},
+                        {"recording", recording_dir.string()},
+                        {"wall_s", wall_s},
+                        {"stages", list}};
+  io::write_file_atomic(out / "run_summary.json", summary.dump(2) + "\n");
 }
 
 }  // namespace
+
+std::vector<Stage> pipeline_stages(const io::Recording& rec, const fs::path& out,
+                                   const PipelineConfig& config, const RunOptions& options) {
+  // The context must outlive the stages' closures: they keep it in a shared pointer.
+  auto ctx = std::make_shared<RunContext>(RunContext{rec, out, config, options});
+  ctx->has_gt = rec.ground_truth() && !rec.ground_truth()->poses.empty();
+  std::vector<Stage> stages = {slam_stage(*ctx), segment_stage(*ctx), cluster_stage(*ctx),
+                               reason_stage(*ctx), fuse_stage(*ctx)};
+  if (ctx->has_gt) stages.push_back(eval_stage(*ctx));
+  for (auto& s : stages) s.run = [ctx, f = std::move(s.run)] { return f(); };
+  return stages;
+}
 
 std::vector<StageReport> run_pipeline(const fs::path& recording_dir, const fs::path& out,
                                       const PipelineConfig& config, const RunOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   const io::Recording rec = io::Recording::open(recording_dir);
-  const bool has_gt = rec.ground_truth() && !rec.ground_truth()->poses.empty();
-  if (options.oracle_poses && !has_gt)
+  if (options.oracle_poses && !(rec.ground_truth() && !rec.ground_truth()->poses.empty()))
     throw core::Error("oracle poses need a recording with ground truth",
                       {recording_dir.string(), 0, ""});
-  fs::create_directories(out / "stages");
-  const std::vector<fs::path> rec_files = {recording_dir / "recording.yaml",
-                                           recording_dir / "frames.csv"};
-  auto with = [](std::vector<fs::path> a, const std::vector<fs::path>& b) {
-    a.insert(a.end(), b.begin(), b.end());
-    return a;
-  };
-
-  std::vector<Stage> stages;
-  stages.push_back({"slam",
-                    section_yaml(config.slam) + section_yaml(config.map) +
-                        (options.oracle_poses ? "poses: oracle\n" : "poses: slam\n"),
-                    rec_files,
-                    {},
-                    {"poses.csv", "gm_points.csv", "map.yaml", "map.pgm"},
-                    {},
-                    [&] {
-                      SlamStageOptions o;
-                      o.slam = config.slam;
-                      o.grid = config.map;
-                      if (has_gt) {
-                        core::Trajectory gt;
-                        for (std::size_t i = 0; i < rec.frames().size(); ++i)
-                          gt.push_back({rec.frames()[i].index, rec.frames()[i].stamp_ns,
-                                        rec.ground_truth()->poses[i]});
-                        o.ground_truth = gt;
-                      }
-                      if (options.oracle_poses) o.source = PoseSource::kOracle;
-                      const auto s = run_slam_stage(slam::frames_from_recording(rec), o, out);
-                      return json{{"frames", s.frames},
-                                  {"integrated", s.integrated},
-                                  {"gm_points", s.gm_points},
-                                  {"source", s.source}};
-                    }});
-  stages.push_back(
-      {"segment",
-       section_yaml(config.perception),
-       with(rec_files, {"poses.csv", "gm_points.csv"}),
-       {},
-       {"keyframes.csv", "observations.json"},
-       {"masks", "correspondences"},
-       [&] {
-         std::vector<slam::LaserFrame> frames(rec.frames().size());
-         for (std::size_t i = 0; i < frames.size(); ++i) {
-           frames[i].index = rec.frames()[i].index;
-           frames[i].stamp_ns = rec.frames()[i].stamp_ns;
-         }
-         const auto poses = poses_for_frames(frames, io::read_trajectory(out / "poses.csv"),
-                                             (out / "poses.csv").string());
-         const auto s = run_segment_stage(rec, poses, config.perception, out);
-         json j = {
-             {"keyframes", s.keyframes}, {"masks", s.masks}, {"observations", s.observations}};
-         if (s.mask_quality) {
-           j["mask_quality"] = *s.mask_quality;
-           j["correspondence_filter"] = *s.correspondence_after;
-         }
-         return j;
-       }});
-  stages.push_back({"cluster",
-                    section_yaml(config.association),
-                    {"observations.json", "map.yaml", "map.pgm"},
-                    {},
-                    {"clusters.json"},
-                    {},
-                    [&] {
-                      const auto s = run_cluster_stage(config.association, out);
-                      json j = {{"observations", s.observations}, {"clusters", s.clusters}};
-                      if (s.metrics) {
-                        j["purity"] = s.metrics->purity;
-                        j["instances_recovered"] = s.metrics->instances_recovered;
-                      }
-                      return j;
-                    }});
-  stages.push_back({"reason",
-                    section_yaml(config.reasoning),
-                    with(rec_files, {"clusters.json", "observations.json"}),
-                    {"masks"},
-                    {"reasoning.jsonl", "reasoning_summary.json"},
-                    {},
-                    [&] {
-                      const auto s = run_reason_stage(rec, config.reasoning, out);
-                      return json{{"objects", s.objects},       {"answered", s.answered},
-                                  {"unknown", s.unknown},       {"failed", s.failed},
-                                  {"cache_hits", s.cache_hits}, {"requests", s.requests}};
-                    }});
-  const bool truth_attributes =
-      options.oracle_fusion && config.reasoning.backend.backend == "oracle";
-  stages.push_back(
-      {"fuse",
-       section_yaml(config.fusion) + (options.oracle_fusion ? "oracle: true\n" : "") +
-           (truth_attributes ? "truth attributes: true\n" : ""),
-       options.oracle_fusion
-           ? with(rec_files, {"gm_points.csv", "clusters.json", "observations.json",
-                              "reasoning.jsonl", "map.yaml", "map.pgm", "poses.csv"})
-           : std::vector<fs::path>{"gm_points.csv", "clusters.json", "observations.json",
-                                   "reasoning.jsonl", "map.yaml", "map.pgm"},
-       {},
-       {"semantic_map.ply", "semantic_map.csv", "objects.json", "semantic_map.png",
-        "movability_map.png"},
-       {},
-       [&] {
-         const auto s = run_fuse_stage(config.fusion, out, options.oracle_fusion ? &rec : nullptr,
-                                       truth_attributes);
-         return json{
-             {"points", s.points}, {"labelled_points", s.labelled_points}, {"objects", s.objects}};
-       }});
-  if (has_gt)
-    stages.push_back({"eval",
-                      section_yaml(config.eval),
-                      with(rec_files, {"semantic_map.csv", "poses.csv", "map.yaml", "map.pgm"}),
-                      {},
-                      {"metrics.json", "metrics.md", "semantic_map_gt.csv",
-                       "semantic_map_vs_gt.png", "movability_map_vs_gt.png"},
-                      {},
-                      [&] {
-                        const json m = run_eval_stage(rec, config.eval, out).metrics;
-                        return json{{"miou", m.at("miou")},
-                                    {"macc", m.at("macc")},
-                                    {"pq", m.at("pq")},
-                                    {"sq", m.at("sq")},
-                                    {"rq", m.at("rq")}};
-                      }});
-
-  std::vector<StageReport> reports;
-  for (std::size_t k = 0; k < stages.size(); ++k) {
-    const Stage& stage = stages[k];
-    const std::string config_sha = reasoning::sha256_hex(stage.config);
-    std::vector<fs::path> input_files = stage.inputs;
-    for (const auto& d : stage.input_dirs) {
-      const auto files = files_under(out, d);
-      input_files.insert(input_files.end(), files.begin(), files.end());
-    }
-    const auto inputs = hash_files(out, input_files);
-    StageReport report;
-    report.name = stage.name;
-    const fs::path manifest = out / "stages" / (stage.name + ".json");
-    if (up_to_date(out, stage, config_sha, inputs)) {
-      report.skipped = true;
-      report.summary = json::parse(io::read_file(manifest)).value("summary", json::object());
-      if (!options.quiet)
-        std::cout << fmt::format("[{}/{}] {:<8} unchanged, skipped\n", k + 1, stages.size(),
-                                 stage.name);
-      reports.push_back(std::move(report));
-      continue;
-    }
-    // The old manifest goes first: a stage interrupted half-way must not look complete.
-    std::error_code ec;
-    fs::remove(manifest, ec);
-    const auto t0 = std::chrono::steady_clock::now();
-    report.summary = stage.run();
-    report.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::vector<fs::path> outputs(stage.output_files.begin(), stage.output_files.end());
-    for (const auto& d : stage.output_dirs) {
-      const auto files = files_under(out, d);
-      outputs.insert(outputs.end(), files.begin(), files.end());
-    }
-    const json m = {{"format", "ctxmap-stage"}, {"format_version", 1},
-                    {"stage", stage.name},      {"config_sha256", config_sha},
-                    {"inputs", inputs},         {"outputs", hash_files(out, outputs)},
-                    {"wall_s", report.wall_s},  {"summary", report.summary}};
-    io::write_file_atomic(manifest, m.dump(2) + "\n");
-    if (!options.quiet)
-      std::cout << fmt::format("[{}/{}] {:<8} {:.2f} s  {}\n", k + 1, stages.size(), stage.name,
-                               report.wall_s, report.summary.dump());
-    reports.push_back(std::move(report));
-  }
-  json summary = {
-      {"format", "ctxmap-run-summary"},
-      {"format_version", 1},
-      {"recording", recording_dir.string()},
-      {"wall_s", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()}};
-  json list = json::array();
-  for (const auto& r : reports)
-    list.push_back(
-        {{"stage", r.name}, {"skipped", r.skipped}, {"wall_s", r.wall_s}, {"summary", r.summary}});
-  summary["stages"] = list;
-  io::write_file_atomic(out / "run_summary.json", summary.dump(2) + "\n");
+  const auto reports =
+      run_stages(pipeline_stages(rec, out, config, options), {out, recording_dir, options.quiet});
+  write_run_summary(recording_dir, out, reports,
+                    std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   return reports;
 }
 

@@ -1,32 +1,18 @@
 #pragma once
-// `ctxmap run`: every stage in order over one recording, each skipped when its inputs and its
-// configuration are what they were when it last completed (resume after an interruption), each
-// redone when one of its artifacts is missing or has changed since (a corrupt file is not
-// trusted).
-//
-// Bookkeeping: <out>/stages/<stage>.json after a stage completes:
-//   {"format": "ctxmap-stage", "format_version": 1, "stage", "config_sha256",
-//    "inputs": {file: sha256}, "outputs": {file: sha256}, "wall_s", "summary"}
-// A stage is skipped when this file exists and the config hash and every input and output hash
-// still match. Hashes are SHA-256 of file contents; the recording counts by recording.yaml and
-// frames.csv (its scans and images are named there). Stage order: slam, segment, cluster,
-// reason, fuse, eval (eval only with ground truth).
+// `ctxmap run`: every stage in order over one recording, each skipped when nothing it reads has
+// changed since it last completed and its outputs are as it wrote them (resume after an
+// interruption), each redone otherwise. The stages and what each reads and writes are declared in
+// run.cpp under the stage contract of stage.hpp. Stage order: slam, segment, cluster, reason,
+// fuse, eval (eval only with ground truth).
 
 #include <filesystem>
-#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
 #include "ctxmap/pipeline/config.hpp"
+#include "ctxmap/pipeline/stage.hpp"
 
 namespace ctxmap::pipeline {
-
-struct StageReport {
-  std::string name;
-  bool skipped = false;
-  double wall_s = 0.0;
-  nlohmann::json summary;  // the stage's counts and metrics
-};
 
 struct RunOptions {
   bool oracle_poses = false;   // ground-truth poses instead of SLAM (a study row)
@@ -34,9 +20,15 @@ struct RunOptions {
   bool quiet = false;          // no per-stage lines on stdout
 };
 
-// Runs the stages into `out`, writes <out>/run_summary.json and returns the reports.
+// Runs the stages into `out`, writes <out>/run_summary.json and returns the reports. A report
+// with `incomplete` set (objects whose VLM query failed) has no manifest, so the next run retries
+// it; the run itself goes on, so the map is there with those objects unknown.
 std::vector<StageReport> run_pipeline(const std::filesystem::path& recording,
                                       const std::filesystem::path& out,
                                       const PipelineConfig& config, const RunOptions& options = {});
+
+// The stages of a run with their declarations, in order, for `ctxmap run` and tests.
+std::vector<Stage> pipeline_stages(const io::Recording& recording, const std::filesystem::path& out,
+                                   const PipelineConfig& config, const RunOptions& options);
 
 }  // namespace ctxmap::pipeline

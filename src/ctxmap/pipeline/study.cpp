@@ -19,9 +19,13 @@ StudyRow run_row(const std::string& name, const fs::path& recording, const fs::p
   RunOptions o = options;
   o.quiet = true;
   const auto reports = run_pipeline(recording, dir, config, o);
+  // A row whose VLM answers are partly missing is still a row, but must say so.
+  std::string label = name;
+  for (const auto& r : reports)
+    if (!r.incomplete.empty()) label = name + " (incomplete " + r.name + ": " + r.incomplete + ")";
   for (const auto& r : reports) {
     if (r.name != "eval") continue;
-    return {name, 100.0 * r.summary.at("miou").get<double>(),
+    return {label, 100.0 * r.summary.at("miou").get<double>(),
             100.0 * r.summary.at("macc").get<double>(), 100.0 * r.summary.at("pq").get<double>()};
   }
   throw core::Error("study needs a recording with ground truth (no eval stage ran)",
