@@ -46,9 +46,10 @@ void register_run(CLI::App& app) {
     // The map is written, but a stage whose work is not final must not pass for success.
     for (const auto& r : reports)
       if (!r.incomplete.empty())
-        throw core::Error(fmt::format("stage {} is incomplete: {}; run the same command again to "
-                                      "retry what failed",
-                                      r.name, r.incomplete));
+        throw core::Error(
+            fmt::format("stage {} is incomplete: {}; run the same command again to "
+                        "retry what failed",
+                        r.name, r.incomplete));
   });
 
   auto eargs = std::make_shared<Args>();

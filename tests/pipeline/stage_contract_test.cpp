@@ -11,10 +11,10 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
-#include <set>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <set>
 
 #include "ctxmap/io/atomic_write.hpp"
 #include "ctxmap/io/recording.hpp"
@@ -86,8 +86,7 @@ TEST_F(StageContract, ManifestListsEveryDeclaredInputWithItsHash) {
           declared.insert("run:" + fs::relative(e.path(), out_).generic_string());
     for (const auto& f : stage.inputs.recording_files)
       declared.insert("recording:" + f.generic_string());
-    for (const auto& f : stage.inputs.resources)
-      declared.insert("resource:" + f.generic_string());
+    for (const auto& f : stage.inputs.resources) declared.insert("resource:" + f.generic_string());
     std::set<std::string> listed;
     for (const auto& [key, hash] : m.at("inputs").items()) {
       listed.insert(key);

@@ -24,8 +24,8 @@
 #include <array>
 #include <cmath>
 #include <concepts>
-#include <limits>
 #include <initializer_list>
+#include <limits>
 #include <set>
 #include <sstream>
 #include <string>
@@ -60,9 +60,15 @@ struct Bounds {
   // "> 0", ">= 1", "in [0, 1]": what follows "must be".
   std::string describe() const;
 };
-inline Bounds at_least(double lo) { return {lo, std::numeric_limits<double>::infinity()}; }
-inline Bounds above(double lo) { return {lo, std::numeric_limits<double>::infinity(), true}; }
-inline Bounds in_range(double lo, double hi) { return {lo, hi}; }
+inline Bounds at_least(double lo) {
+  return {lo, std::numeric_limits<double>::infinity()};
+}
+inline Bounds above(double lo) {
+  return {lo, std::numeric_limits<double>::infinity(), true};
+}
+inline Bounds in_range(double lo, double hi) {
+  return {lo, hi};
+}
 
 // Why a numeric value breaks its bounds, or empty when it does not.
 template <class T>

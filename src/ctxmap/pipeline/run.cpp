@@ -48,7 +48,8 @@ core::Trajectory true_trajectory_tmp(const io::Recording& rec) {
   return gt;
 }
 std::vector<fs::path> reason_stage_resources_tmp(const ReasoningConfig& c) {
-  const fs::path dir = c.prompts_dir.empty() ? fs::path(CTXMAP_PROMPTS_DIR) : fs::path(c.prompts_dir);
+  const fs::path dir =
+      c.prompts_dir.empty() ? fs::path(CTXMAP_PROMPTS_DIR) : fs::path(c.prompts_dir);
   return {fs::absolute(dir / (c.prompt + "_json.txt")), fs::absolute(dir / "ontology.yaml")};
 }
 
@@ -157,15 +158,15 @@ Stage fuse_stage(const RunContext& c) {
   s.inputs.config = section_yaml("fusion", c.config.fusion) +
                     (oracle ? section_yaml("eval", c.config.eval) + "oracle: true\n" : "") +
                     (truth_attributes ? "truth attributes: true\n" : "");
-  s.inputs.run_files = {"gm_points.csv", "clusters.json", "observations.json", "reasoning.jsonl",
-                        "map.yaml",      "map.pgm"};
+  s.inputs.run_files = {"gm_points.csv",   "clusters.json", "observations.json",
+                        "reasoning.jsonl", "map.yaml",      "map.pgm"};
   if (oracle) {
     s.inputs.run_files.emplace_back("poses.csv");
     s.inputs.recording_files = recording_inputs(c, {.ground_truth = true});
   }
   s.run = [&c, oracle, truth_attributes] {
-    const auto r = run_fuse_stage(c.config.fusion, c.out, oracle ? &c.rec : nullptr,
-                                  truth_attributes);
+    const auto r =
+        run_fuse_stage(c.config.fusion, c.out, oracle ? &c.rec : nullptr, truth_attributes);
     return StageOutcome{
         {{"points", r.points}, {"labelled_points", r.labelled_points}, {"objects", r.objects}}};
   };
@@ -234,8 +235,9 @@ std::vector<StageReport> run_pipeline(const fs::path& recording_dir, const fs::p
                       {recording_dir.string(), 0, ""});
   const auto reports =
       run_stages(pipeline_stages(rec, out, config, options), {out, recording_dir, options.quiet});
-  write_run_summary(recording_dir, out, reports,
-                    std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  write_run_summary(
+      recording_dir, out, reports,
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   return reports;
 }
 

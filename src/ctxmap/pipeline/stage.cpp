@@ -54,8 +54,7 @@ std::vector<fs::path> output_paths(const Stage& stage, const fs::path& run) {
   return out;
 }
 
-Hashes output_hashes(const std::vector<fs::path>& outputs, const fs::path& run,
-                     FileHashes& files) {
+Hashes output_hashes(const std::vector<fs::path>& outputs, const fs::path& run, FileHashes& files) {
   Hashes h;
   for (const auto& f : outputs) h[f.generic_string()] = files.hash(run / f);
   return h;
@@ -69,8 +68,8 @@ std::string fingerprint(const std::string& config_sha, const Hashes& inputs,
 }
 
 // The manifest's summary when the stage is up to date, nothing otherwise.
-std::optional<json> up_to_date(const fs::path& manifest, const std::string& fp,
-                               const fs::path& run, FileHashes& files) {
+std::optional<json> up_to_date(const fs::path& manifest, const std::string& fp, const fs::path& run,
+                               FileHashes& files) {
   std::error_code ec;
   if (!fs::is_regular_file(manifest, ec)) return std::nullopt;
   try {

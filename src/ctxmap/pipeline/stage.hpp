@@ -7,8 +7,8 @@
 //
 // Bookkeeping: <run>/stages/<stage>.json after a stage completes (format_version 2):
 //   {"format": "ctxmap-stage", "format_version": 2, "stage", "fingerprint", "upstream",
-//    "config_sha256", "inputs": {"run:<file>" | "recording:<file>" | "resource:<abs path>": sha256},
-//    "outputs": {file: sha256}, "wall_s", "summary"}
+//    "config_sha256", "inputs": {"run:<file>" | "recording:<file>" | "resource:<abs path>":
+//    sha256}, "outputs": {file: sha256}, "wall_s", "summary"}
 // Recording files are named relative to the recording, so the same recording given by a relative
 // or an absolute path is the same input. `fingerprint` hashes the config, the inputs and the
 // `upstream` fingerprint (the stage before), so a stage whose inputs changed re-runs every stage
@@ -27,11 +27,11 @@
 namespace ctxmap::pipeline {
 
 struct StageInputs {
-  std::string config;                             // the sections the stage uses, as YAML
-  std::vector<std::filesystem::path> run_files;   // relative to the run directory
-  std::vector<std::string> run_dirs;              // every file below them (run directory)
+  std::string config;                                  // the sections the stage uses, as YAML
+  std::vector<std::filesystem::path> run_files;        // relative to the run directory
+  std::vector<std::string> run_dirs;                   // every file below them (run directory)
   std::vector<std::filesystem::path> recording_files;  // relative to the recording directory
-  std::vector<std::filesystem::path> resources;   // absolute: prompts, ontology, model files
+  std::vector<std::filesystem::path> resources;        // absolute: prompts, ontology, model files
 };
 
 // What a stage's function returns. `incomplete`, when not empty, says why the outputs, though
