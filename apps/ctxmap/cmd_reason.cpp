@@ -74,6 +74,14 @@ void register_reason(CLI::App& app) {
         "{} tokens in, {} out; {:.1f} s\n",
         s.objects, s.answered, s.unknown, s.failed, s.cache_hits, s.requests, s.tokens_in,
         s.tokens_out, s.wall_s);
+    // reasoning.jsonl holds the failed records; a re-run asks for them again.
+    if (s.failed > 0)
+      throw core::Error(
+          s.stop_reason.empty()
+              ? fmt::format("{} of {} objects failed: see their error in "
+                            "reasoning.jsonl, and re-run to ask them again",
+                            s.failed, s.objects)
+              : fmt::format("{} ({} of {} objects failed)", s.stop_reason, s.failed, s.objects));
   });
 
   auto cargs = std::make_shared<Args>();
@@ -88,8 +96,10 @@ void register_reason(CLI::App& app) {
     auto& rc = config.reasoning;
     if (rc.backend.backend == "oracle")
       throw core::Error("vlm-check talks to a model: pass --backend openai|gemini (and --model)");
-    const std::string prompts = rc.prompts_dir.empty() ? CTXMAP_PROMPTS_DIR : rc.prompts_dir;
+    core::validate(rc, "reasoning");
+    const std::string prompts = pipeline::prompts_dir_of(rc).string();
     const auto ontology = reasoning::load_ontology(prompts + "/ontology.yaml");
+    const auto form = reasoning::answer_form(rc.prompt);
     // A picture anyone can name: an orange box on a grey floor, in the green mask of a view.
     cv::Mat image(240, 320, CV_8UC3, cv::Scalar(150, 150, 150));
     cv::rectangle(image, {110, 80}, {210, 170}, cv::Scalar(60, 120, 200), cv::FILLED);
@@ -102,8 +112,11 @@ void register_reason(CLI::App& app) {
         reasoning::render_composite(image, mask, cv::Rect(110, 80, 101, 91), rc.composite),
         rc.composite.jpeg_quality));
     request.prompt = reasoning::render_prompt(
-        reasoning::load_prompt_template(prompts + "/" + rc.prompt + "_json.txt"), ontology, 1);
-    if (rc.backend.structured_output) request.schema = reasoning::answer_schema(ontology);
+        reasoning::load_prompt_template(prompts + "/" + rc.prompt + "_json.txt"), ontology, 1,
+        form);
+    if (rc.backend.structured_output) request.schema = reasoning::answer_schema(ontology, form);
+    const std::string key_warning = reasoning::check_api_key(rc.backend);
+    if (!key_warning.empty()) std::cerr << "ctxmap: warning: vlm-check: " << key_warning << '\n';
     const auto backend = reasoning::make_http_backend(rc.backend);
     const auto q = reasoning::query_with_retries(*backend, request, rc.retry, 1);
     if (!q.reply)

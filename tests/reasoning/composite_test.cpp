@@ -182,7 +182,7 @@ TEST(Composite, BadInputsThrowSayingWhatIsWrong) {
                "box is empty inside the image");
   CompositeConfig bad;
   bad.mask_alpha = 1.5;
-  expect_error([&] { render_composite(s.image, s.mask, s.box, bad); }, "0..1");
+  expect_error([&] { render_composite(s.image, s.mask, s.box, bad); }, "mask_alpha");
   expect_error([&] { encode_jpeg(cv::Mat(), 85); }, "image is empty");
   expect_error([&] { encode_jpeg(s.image, 0); }, "1..100");
 }

@@ -9,14 +9,23 @@
 //                            latency, attempts, cache hit, error
 //   reasoning_summary.json   objects, answered, unknown, failed, cache hits, requests, tokens,
 //                            wall time
-//   cache/vlm/               the answer cache (unless reasoning.cache_dir says elsewhere)
+//   cache/vlm/               the answer cache (unless reasoning.cache_dir says elsewhere); only
+//                            well-formed answers are kept, so a re-run asks again for the objects
+//                            that ended failed or unknown from an unusable reply
+//
+// Nothing that goes wrong with one object ends the run: a failed query, an exception in its
+// worker (a damaged mask file, an image that does not decode) or a failed cache write becomes that
+// object's record (status failed, or the answer kept with a warning) and the others go on. The
+// deadline (deadline_s) and fail-fast (fail_fast_after) end the remaining objects as failed.
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "ctxmap/io/recording.hpp"
 #include "ctxmap/reasoning/backend_factory.hpp"
 #include "ctxmap/reasoning/composite.hpp"
+#include "ctxmap/reasoning/request_gate.hpp"
 #include "ctxmap/reasoning/retry.hpp"
 #include "ctxmap/reasoning/view_selection.hpp"
 
@@ -29,6 +38,8 @@ struct ReasoningConfig {
       prompts_dir;  // empty: the prompts/ directory of the source tree ctxmap was built from
   int max_in_flight = 4;
   std::string cache_dir;  // empty: <run>/cache/vlm; "none": no cache
+  double deadline_s = 3600;
+  int fail_fast_after = 3;
   reasoning::RetryConfig retry;
   reasoning::ViewSelectionConfig views;
   reasoning::CompositeConfig composite;
@@ -43,9 +54,19 @@ void visit_fields(V& v, ReasoningConfig& c) {
   v.field("prompts_dir", c.prompts_dir,
           "directory with direct_json.txt, cot_json.txt and ontology.yaml; empty: the prompts/ "
           "directory of the source tree ctxmap was built from");
-  v.field("max_in_flight", c.max_in_flight, "requests at the VLM at the same time");
+  v.field("max_in_flight", c.max_in_flight, "requests at the VLM at the same time",
+          core::at_least(1));
   v.field("cache_dir", c.cache_dir,
-          "answer cache directory; empty: <run>/cache/vlm; none: no cache");
+          "answer cache directory; empty: <run>/cache/vlm; none: no cache. Only well-formed "
+          "answers are cached: failed and unusable replies are asked again by the next run");
+  v.field("deadline_s", c.deadline_s,
+          "the whole stage's time limit [s]; objects not answered by then end failed (a re-run "
+          "asks them again)",
+          core::above(0.0));
+  v.field("fail_fast_after", c.fail_fast_after,
+          "stop sending after this many consecutive authentication (HTTP 401/403) or connection "
+          "failures; the remaining objects end failed with one error saying what to fix",
+          core::in_range(1, 1000));
   v.section("retry", c.retry, "retries of failed requests");
   v.section("views", c.views, "which observations of a cluster the VLM sees");
   v.section("composite", c.composite, "the composite image of one view");
@@ -61,11 +82,31 @@ struct ReasonStageSummary {
   long tokens_in = 0;
   long tokens_out = 0;
   double wall_s = 0.0;
+  // Why the stage stopped sending (fail-fast, deadline): one line saying what to fix; empty when
+  // it did not. A caller exits non-zero when failed > 0 and shows this line when it is set.
+  std::string stop_reason;
+};
+
+// Time seams for tests: how the retries sleep, and the clock of the deadline (monotonic seconds).
+// Empty: real sleeping and std::chrono::steady_clock.
+struct ReasonStageSeams {
+  reasoning::SleepFn sleep;
+  reasoning::ClockFn clock;
 };
 
 // Reads run/clusters.json, run/observations.json and run/masks/, writes the artifacts above.
-// The recording provides images (and, for the oracle backend, ground truth).
+// The recording provides images (and, for the oracle backend, ground truth). Throws core::Error
+// before any request for an invalid config (core::validate, "reasoning.<key>"), missing inputs, an
+// unreadable prompt template or ontology, and an explicitly named API key variable that is unset.
 ReasonStageSummary run_reason_stage(const io::Recording& recording, const ReasoningConfig& config,
-                                    const std::filesystem::path& run);
+                                    const std::filesystem::path& run,
+                                    const ReasonStageSeams& seams = {});
+
+// Every file outside the run directory the stage reads: the chosen prompt template and the
+// ontology (a resume must re-run the stage when one of them changes).
+std::vector<std::filesystem::path> reason_stage_resources(const ReasoningConfig& config);
+
+// The prompts directory the config selects: prompts_dir, or the source tree's prompts/.
+std::filesystem::path prompts_dir_of(const ReasoningConfig& config);
 
 }  // namespace ctxmap::pipeline

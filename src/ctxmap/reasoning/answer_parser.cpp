@@ -115,7 +115,7 @@ void append(std::string& reason, const std::string& note) {
 
 ParsedAnswer unknown(const Ontology& ontology, std::string reason) {
   ParsedAnswer a;
-  for (const Property& p : ontology.properties) a.properties[p.name] = "unknown";
+  for (const Property& p : ontology.properties) a.properties[p.name] = std::string(kUnknownValue);
   a.reason = std::move(reason);
   return a;
 }
@@ -187,7 +187,7 @@ ParsedAnswer parse_answer(const std::string& raw, const Ontology& ontology) {
       append(a.reason, std::string("no '") + kFieldExplanation + "' string");
 
     for (const Property& p : ontology.properties) {
-      a.properties[p.name] = "unknown";
+      a.properties[p.name] = std::string(kUnknownValue);
       if (!answer->contains(p.name) || !(*answer)[p.name].is_string()) {
         append(a.reason, "no '" + p.name + "' string");
         continue;

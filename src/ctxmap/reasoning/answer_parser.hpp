@@ -15,10 +15,13 @@ namespace ctxmap::reasoning {
 
 enum class AnswerStatus { kOk, kUnknown };
 
+// The value of an ontology property the reply gives no valid value for.
+inline constexpr std::string_view kUnknownValue = "unknown";
+
 std::string_view to_string(AnswerStatus s);
 
 struct ParsedAnswer {
-  std::string object_class = "unknown";
+  std::string object_class{core::kUnknownClass};
   core::Movability movability = core::Movability::kUnknown;
   std::string explanation;
   // One entry per ontology property, "unknown" where the reply lacks a valid value.

@@ -22,20 +22,7 @@ std::string size_text(cv::Size s) {
 }  // namespace
 
 void validate(const CompositeConfig& c) {
-  auto fail = [](const std::string& field, const std::string& message) {
-    throw core::Error(message, {"", 0, field});
-  };
-  if (c.max_side < 16) fail("max_side", "must be >= 16 px, got " + std::to_string(c.max_side));
-  if (c.jpeg_quality < 1 || c.jpeg_quality > 100)
-    fail("jpeg_quality", "must be in 1..100, got " + std::to_string(c.jpeg_quality));
-  if (!(c.crop_padding >= 0 && c.crop_padding <= 10))
-    fail("crop_padding", "must be in 0..10, got " + std::to_string(c.crop_padding));
-  if (!(c.mask_alpha >= 0 && c.mask_alpha <= 1))
-    fail("mask_alpha", "must be in 0..1, got " + std::to_string(c.mask_alpha));
-  if (c.outline_px < 0 || c.outline_px > 50)
-    fail("outline_px", "must be in 0..50, got " + std::to_string(c.outline_px));
-  if (c.piece_padding_px < 0)
-    fail("piece_padding_px", "must be >= 0, got " + std::to_string(c.piece_padding_px));
+  core::validate(c);  // the bounds declared with the fields
 }
 
 cv::Rect padded_crop(const cv::Rect& box, double padding, cv::Size image) {

@@ -8,6 +8,8 @@
 #include <opencv2/core.hpp>
 #include <string>
 
+#include "ctxmap/core/config_fields.hpp"
+
 namespace ctxmap::reasoning {
 
 struct CompositeConfig {
@@ -22,18 +24,24 @@ struct CompositeConfig {
 template <class V>
 void visit_fields(V& v, CompositeConfig& c) {
   v.field("max_side", c.max_side,
-          "longest side of a composite view [px]; larger composites are scaled down, never up");
-  v.field("jpeg_quality", c.jpeg_quality, "JPEG quality of the encoded view, 1..100");
+          "longest side of a composite view [px]; larger composites are scaled down, never up",
+          core::at_least(16));
+  v.field("jpeg_quality", c.jpeg_quality, "JPEG quality of the encoded view",
+          core::in_range(1, 100));
   v.field("crop_padding", c.crop_padding,
           "margin around the mask's box in the close-up, as a fraction of the box's width/height "
-          "on each side");
-  v.field("mask_alpha", c.mask_alpha, "opacity of the green fill over the mask, 0..1");
+          "on each side",
+          core::in_range(0.0, 10.0));
+  v.field("mask_alpha", c.mask_alpha, "opacity of the green fill over the mask",
+          core::in_range(0.0, 1.0));
   v.field("outline_px", c.outline_px,
-          "width of the green mask outline [px] at the frame's resolution; 0 draws none");
+          "width of the green mask outline [px] at the frame's resolution; 0 draws none",
+          core::in_range(0, 50));
   v.field(
       "piece_padding_px", c.piece_padding_px,
       "for a piece of a mask (perception.split_masks): the view highlights the mask only in the "
-      "image columns the piece's points land in, widened by this many pixels on each side");
+      "image columns the piece's points land in, widened by this many pixels on each side",
+      core::at_least(0));
 }
 
 // Throws core::Error when the config is out of range (names the field).

@@ -34,8 +34,8 @@ std::string OpenAiBackend::request_body(const VlmRequest& request) const {
   body["messages"] = nlohmann::ordered_json::array(
       {nlohmann::ordered_json{{"role", "user"}, {"content", std::move(content)}}});
   body["temperature"] = request.temperature;
-  // max_tokens rather than max_completion_tokens: vLLM, llama.cpp and Ollama know only this one.
-  body["max_tokens"] = request.max_output_tokens;
+  body[config_.max_completion_tokens ? "max_completion_tokens" : "max_tokens"] =
+      request.max_output_tokens;
   if (request.schema && config_.structured_output) {
     body["response_format"] = {
         {"type", "json_schema"},

@@ -16,6 +16,9 @@ struct OpenAiConfig {
   // With a request schema, ask for response_format json_schema (strict). Servers without
   // constrained decoding may reject it; the prompt asks for the format anyway.
   bool structured_output = true;
+  // The answer length limit as max_completion_tokens (OpenAI; its reasoning models reject
+  // max_tokens) or as max_tokens (vLLM, llama.cpp, Ollama, and older OpenAI-compatible servers).
+  bool max_completion_tokens = true;
 };
 
 class OpenAiBackend : public VlmBackend {

@@ -41,22 +41,33 @@ std::string describe_ontology(const Ontology& ontology) {
   return text;
 }
 
-std::string output_format(const Ontology& ontology) {
+AnswerForm answer_form(std::string_view prompt_name) {
+  return prompt_name == "cot" ? AnswerForm::kReasoningFirst : AnswerForm::kAnswerOnly;
+}
+
+std::string output_format(const Ontology& ontology, AnswerForm form) {
   // Built by hand rather than dumped from JSON: the placeholders are not valid values, and only
   // the allowed alternatives, never example classes, may appear here.
-  std::string out = std::string("{\"") + kFieldObjectClass + "\": \"<free text noun>\", \"" +
-                    kFieldMovability + "\": \"" + movability_alternatives() + "\", \"" +
-                    kFieldExplanation + "\": \"...\"";
+  std::string out = "{";
+  if (form == AnswerForm::kReasoningFirst)
+    out += std::string("\"") + kFieldReasoning + "\": \"<your step-by-step reasoning>\", ";
+  out += std::string("\"") + kFieldObjectClass + "\": \"<free text noun>\", \"" + kFieldMovability +
+         "\": \"" + movability_alternatives() + "\", \"" + kFieldExplanation + "\": \"...\"";
   for (const Property& p : ontology.properties)
     out += ", \"" + p.name + "\": \"" + join(p.values, "|") + "\"";
   return out + "}";
 }
 
-nlohmann::ordered_json answer_schema(const Ontology& ontology) {
+nlohmann::ordered_json answer_schema(const Ontology& ontology, AnswerForm form) {
   nlohmann::ordered_json movability_enum = nlohmann::ordered_json::array();
   for (core::Movability m : kOntologyClasses) movability_enum.push_back(core::to_string(m));
 
   nlohmann::ordered_json properties = nlohmann::ordered_json::object();
+  if (form == AnswerForm::kReasoningFirst)
+    properties[kFieldReasoning] = {
+        {"type", "string"},
+        {"description",
+         "perception of each view, multi-view aggregation and reasoning, before the answer"}};
   properties[kFieldObjectClass] = {{"type", "string"},
                                    {"description", "the object's class as a free-text noun"}};
   properties[kFieldMovability] = {{"type", "string"}, {"enum", movability_enum}};
@@ -75,7 +86,7 @@ nlohmann::ordered_json answer_schema(const Ontology& ontology) {
 }
 
 std::string render_prompt(const std::string& template_text, const Ontology& ontology,
-                          int view_count) {
+                          int view_count, AnswerForm form) {
   if (view_count < 1)
     throw core::Error("a query needs at least one view, got " + std::to_string(view_count));
   std::string out;
@@ -96,9 +107,9 @@ std::string render_prompt(const std::string& template_text, const Ontology& onto
     if (name == "ontology") {
       out += describe_ontology(ontology);
     } else if (name == "output_format") {
-      out += output_format(ontology);
+      out += output_format(ontology, form);
     } else if (name == "json_schema") {
-      out += answer_schema(ontology).dump(2);
+      out += answer_schema(ontology, form).dump(2);
     } else if (name == "view_count") {
       out += std::to_string(view_count);
     } else if (name == "views") {
@@ -119,6 +130,11 @@ std::string load_prompt_template(const std::string& path) {
   if (!in) throw core::Error("cannot open prompt template", {path, 0, ""});
   std::ostringstream text;
   text << in.rdbuf();
+  if (text.str().find("{{ontology}}") == std::string::npos)
+    throw core::Error(
+        "the prompt template has no {{ontology}} placeholder: the model would not see the "
+        "movability classes",
+        {path, 0, ""});
   return text.str();
 }
 

@@ -1,12 +1,15 @@
 #pragma once
 // Retries of one VLM query: exponential backoff with jitter on what the backend calls retryable,
-// never sooner than the server's Retry-After.
+// honouring the server's Retry-After up to max_backoff_s (a server's word must not stall a run
+// for as long as it says).
 
 #include <cstdint>
 #include <functional>
 #include <optional>
 #include <string>
 
+#include "ctxmap/core/config_fields.hpp"
+#include "ctxmap/reasoning/request_gate.hpp"
 #include "ctxmap/reasoning/vlm_backend.hpp"
 
 namespace ctxmap::reasoning {
@@ -20,25 +23,27 @@ struct RetryConfig {
 
 template <class V>
 void visit_fields(V& v, RetryConfig& c) {
-  v.field("max_attempts", c.max_attempts, "attempts per query, the first included (>= 1)");
+  v.field("max_attempts", c.max_attempts, "attempts per query, the first included",
+          core::at_least(1));
   v.field("initial_backoff_s", c.initial_backoff_s,
-          "delay before the first retry [s]; doubles with each further retry");
-  v.field("max_backoff_s", c.max_backoff_s, "upper bound of the doubling delay [s]");
+          "delay before the first retry [s]; doubles with each further retry", core::at_least(0));
+  v.field("max_backoff_s", c.max_backoff_s,
+          "upper bound of every delay between attempts [s], a server's Retry-After included",
+          core::at_least(0));
+  v.rule("max_backoff_s", c.max_backoff_s >= c.initial_backoff_s,
+         "must be at least initial_backoff_s");
   v.field("jitter", c.jitter,
-          "relative random spread of each delay, in [0, 1), so parallel queries do not retry in "
-          "lockstep");
+          "relative random spread of each delay, so parallel queries do not retry in lockstep",
+          core::in_range(0.0, 1.0));
 }
-
-// A server's Retry-After beyond this is not waited for in full: a minute is already long for one
-// object, and the query fails over to the next attempt after it.
-inline constexpr double kMaxRetryAfterS = 60.0;
 
 struct QueryOutcome {
   std::optional<VlmReply> reply;  // set when an attempt succeeded
   int attempts = 0;
   double latency_s = 0.0;  // wall time over all attempts and the waits between them
-  std::string error;       // the last attempt's error; empty on success
+  std::string error;       // the last attempt's error, or the gate's refusal; empty on success
   int last_http_status = 0;
+  bool refused = false;  // the gate stopped the query (deadline, fail-fast)
 };
 
 using SleepFn = std::function<void(double seconds)>;
@@ -46,10 +51,16 @@ using SleepFn = std::function<void(double seconds)>;
 // The delay before retry number `retry` (0 for the first retry), before jitter.
 double backoff_delay_s(const RetryConfig& config, int retry);
 
-// Throws core::Error for a config out of range (max_attempts < 1, negative backoff, jitter outside
-// [0, 1)). `sleep` defaults to std::this_thread::sleep_for; tests inject one that records.
+// The wait before that retry: the jittered backoff, or the server's Retry-After when longer, and
+// never more than max_backoff_s.
+double retry_delay_s(const RetryConfig& config, int retry, double jitter_factor,
+                     std::optional<double> retry_after_s);
+
+// Throws core::Error for a config out of range (the bounds of visit_fields). `sleep` defaults to
+// std::this_thread::sleep_for; tests inject one that records. With a gate, every attempt passes
+// it (an attempt's timeout and each wait end at the gate's deadline) and a refusal ends the query.
 QueryOutcome query_with_retries(const VlmBackend& backend, const VlmRequest& request,
                                 const RetryConfig& config, std::uint64_t jitter_seed,
-                                const SleepFn& sleep = {});
+                                const SleepFn& sleep = {}, RequestGate* gate = nullptr);
 
 }  // namespace ctxmap::reasoning

@@ -10,14 +10,7 @@
 namespace ctxmap::reasoning {
 
 void validate(const ViewSelectionConfig& config) {
-  if (config.views != "multi" && config.views != "single")
-    throw core::Error("must be multi or single, got '" + config.views + "'", {"", 0, "views"});
-  if (config.max_views < 1)
-    throw core::Error("must be >= 1, got " + std::to_string(config.max_views),
-                      {"", 0, "max_views"});
-  if (config.min_mask_area < 0)
-    throw core::Error("must be >= 0, got " + std::to_string(config.min_mask_area),
-                      {"", 0, "min_mask_area"});
+  core::validate(config);  // the bounds declared with the fields
 }
 
 namespace {

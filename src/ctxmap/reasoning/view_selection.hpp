@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "ctxmap/core/config_fields.hpp"
 #include "ctxmap/core/geometry.hpp"
 
 namespace ctxmap::reasoning {
@@ -22,9 +23,10 @@ void visit_fields(V& v, ViewSelectionConfig& c) {
   v.choice("views", c.views, {"multi", "single"},
            "multi: up to max_views views per object in one query, chosen for mask size and "
            "viewpoint spread; single: only the view with the largest mask (paper's ablation)");
-  v.field("max_views", c.max_views, "most views per query in multi mode, >= 1");
+  v.field("max_views", c.max_views, "most views per query in multi mode", core::at_least(1));
   v.field("min_mask_area", c.min_mask_area,
-          "masks smaller than this are not used unless none of the object's masks reaches it [px]");
+          "masks smaller than this are not used unless none of the object's masks reaches it [px]",
+          core::at_least(0));
 }
 
 // Throws core::Error naming the field when the config is out of range.

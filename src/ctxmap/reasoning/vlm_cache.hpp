@@ -9,8 +9,9 @@
 // rendering. One JSON file per entry, <dir>/<key[0:2]>/<key>.json:
 //   {"format": "ctxmap-vlm-cache", "format_version": 1, "backend", "model", "text",
 //    "tokens_in", "tokens_out", "latency_s"}
-// Only answers are stored (a failed query is asked again next time). Unreadable entries count as
-// misses, so a damaged cache costs requests, not a run.
+// The reasoning stage stores only well-formed answers (status ok) and treats an entry whose text
+// does not parse as one as a miss, so failed and unusable replies are asked again next time.
+// Unreadable entries count as misses, so a damaged cache costs requests, not a run.
 
 #include <filesystem>
 #include <optional>
