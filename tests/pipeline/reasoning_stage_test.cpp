@@ -5,12 +5,15 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <mutex>
 #include <opencv2/imgcodecs.hpp>
 #include <random>
+#include <set>
 #include <sstream>
 
 #include "ctxmap/io/atomic_write.hpp"
@@ -161,8 +164,8 @@ TEST(ReasoningStage, ScriptedServerEveryCaseEndsInARecord) {
   EXPECT_NE(recs[3]["raw_text"].get<std::string>().find("\"box\""), std::string::npos);
   EXPECT_FALSE(recs[3]["reason"].get<std::string>().empty());
   expect(4, "unknown", "unknown", "unknown", 1);
-  expect(5, "box", "movable", "ok", 2);  // 429, Retry-After 1 s, then the answer
-  EXPECT_GE(recs[5]["latency_s"].get<double>(), 1.0);
+  expect(5, "box", "movable", "ok", 2);  // 429, Retry-After 1 s (capped at 0.2 s), the answer
+  EXPECT_GE(recs[5]["latency_s"].get<double>(), 0.2);
   expect(6, "amr", "mobile", "ok", 2);           // 500, then "dynamic" read as mobile
   expect(7, "barrier", "immovable", "ok", 2);    // timed out once
   expect(8, "unknown", "unknown", "failed", 1);  // 400: not worth a retry
@@ -318,10 +321,12 @@ std::pair<int, std::string> run_cli(const std::string& args) {
 TEST(VlmCheck, OneRequestInTheFormatOrAClearFailure) {
   FakeVlmServer server;
   server.expect_schema = true;
+  ::setenv("CTXMAP_TEST_VLMCHECK_KEY", "sk-vlm-check", 1);
+  server.expected_openai_key = "sk-vlm-check";
   server.push({.body = answer("box", "movable")});
   server.push({.body = "I cannot tell."});
   const std::string args = "vlm-check --backend openai --model gpt-test --base-url " +
-                           server.openai_base_url() + " --api-key-env CTXMAP_TEST_UNSET_KEY";
+                           server.openai_base_url() + " --api-key-env CTXMAP_TEST_VLMCHECK_KEY";
   const auto [ok_rc, ok_out] = run_cli(args);
   EXPECT_EQ(ok_rc, 0) << ok_out;
   EXPECT_NE(ok_out.find("status ok"), std::string::npos) << ok_out;
@@ -329,6 +334,338 @@ TEST(VlmCheck, OneRequestInTheFormatOrAClearFailure) {
   EXPECT_NE(bad_rc, 0) << bad_out;
   EXPECT_NE(bad_out.find("not in the requested format"), std::string::npos) << bad_out;
   EXPECT_EQ(server.request_count(), 2);
+  EXPECT_TRUE(server.violations().empty()) << server.violations().front();
+  ::unsetenv("CTXMAP_TEST_VLMCHECK_KEY");
+}
+
+int cluster_count(const fs::path& run) {
+  return static_cast<int>(read_clusters(run / "clusters.json").size());
+}
+
+int count_status(const std::vector<nlohmann::json>& recs, const std::string& status) {
+  int n = 0;
+  for (const auto& r : recs) n += r["status"] == status;
+  return n;
+}
+
+bool contains(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
+
+// A port nothing listens on (the server that had it is gone): connections are refused.
+int free_port() {
+  FakeVlmServer probe;
+  return probe.port();
+}
+
+// The endpoint down: every object fails, and the stage says so once. The same run directory
+// re-run with the endpoint back at its address sends every failed object's request (nothing
+// failed was cached) and all end ok; a third run is served from the cache.
+TEST(ReasoningStage, EndpointDownThenUpAsksTheFailedAgain) {
+  TempRun run;
+  const int port = free_port();
+  ReasoningConfig c = http_config("openai", "http://127.0.0.1:" + std::to_string(port) + "/v1");
+  c.cache_dir = "";  // <run>/cache/vlm
+  const int clusters = cluster_count(run.dir);
+  const auto down = run_reason_stage(demo(), c, run.dir);
+  EXPECT_EQ(down.failed, clusters);
+  EXPECT_EQ(count_status(records(run.dir), "failed"), clusters);
+  EXPECT_TRUE(contains(down.stop_reason, "could not connect to")) << down.stop_reason;
+  EXPECT_LE(down.requests, 5);  // fail-fast after 3 refused connections
+
+  FakeVlmServer server(port);
+  server.expect_schema = true;
+  for (int k = 0; k < clusters; ++k) server.push({.body = answer("pallet", "movable")});
+  const auto up = run_reason_stage(demo(), c, run.dir);
+  EXPECT_EQ(server.request_count(), clusters);
+  EXPECT_EQ(up.requests, clusters);
+  EXPECT_EQ(up.answered, clusters);
+  EXPECT_EQ(up.failed, 0);
+  EXPECT_EQ(up.stop_reason, "");
+  EXPECT_EQ(count_status(records(run.dir), "ok"), clusters);
+
+  const auto again = run_reason_stage(demo(), c, run.dir);
+  EXPECT_EQ(again.requests, 0);
+  EXPECT_EQ(again.cache_hits, clusters);
+  EXPECT_TRUE(server.violations().empty()) << server.violations().front();
+}
+
+// Only well-formed answers are cached: an unparsable reply and a failed query are asked again.
+TEST(ReasoningStage, UnparsableAndFailedAnswersAreAskedAgain) {
+  TempRun run;
+  FakeVlmServer server;
+  server.expect_schema = true;
+  ReasoningConfig c = http_config("openai", server.openai_base_url());
+  c.cache_dir = "";
+  c.max_in_flight = 1;
+  const int clusters = cluster_count(run.dir);
+  server.push({.body = "I am not sure what this is."});
+  server.push({.status = 400, .body = reasoning::testing::error_body(400, "bad image")});
+  for (int k = 2; k < clusters; ++k) server.push({.body = answer("box", "movable")});
+  const auto first = run_reason_stage(demo(), c, run.dir);
+  EXPECT_EQ(first.unknown, 1);
+  EXPECT_EQ(first.failed, 1);
+  server.push({.body = answer("shelf", "immovable")});
+  server.push({.body = answer("pallet", "movable")});
+  const auto second = run_reason_stage(demo(), c, run.dir);
+  EXPECT_EQ(second.requests, 2);
+  EXPECT_EQ(second.cache_hits, clusters - 2);
+  EXPECT_EQ(second.answered, clusters);
+  const auto recs = records(run.dir);
+  EXPECT_EQ(recs[0]["object_class"], "shelf");
+  EXPECT_EQ(recs[1]["object_class"], "pallet");
+  EXPECT_EQ(server.request_count(), clusters + 2);
+  EXPECT_TRUE(server.violations().empty()) << server.violations().front();
+}
+
+// Every request rejected with 401: the stage stops within 5 requests (4 in flight), and every
+// object ends failed with the one line that says what to fix.
+TEST(ReasoningStage, AllUnauthorizedStopsWithinFiveRequests) {
+  TempRun run;
+  FakeVlmServer server;
+  server.expect_schema = true;
+  ::setenv("CTXMAP_TEST_OPENAI_KEY", "sk-wrong-key-000", 1);
+  server.expected_openai_key = "sk-wrong-key-000";
+  for (int k = 0; k < 10; ++k)
+    server.push({.status = 401, .body = reasoning::testing::error_body(401, "invalid key")});
+  ReasoningConfig c = http_config("openai", server.openai_base_url());
+  c.backend.api_key_env = "CTXMAP_TEST_OPENAI_KEY";
+  const int clusters = cluster_count(run.dir);
+  const auto s = run_reason_stage(demo(), c, run.dir);
+  ::unsetenv("CTXMAP_TEST_OPENAI_KEY");
+  EXPECT_LE(server.request_count(), 5);
+  EXPECT_EQ(s.requests, server.request_count());
+  EXPECT_EQ(s.failed, clusters);
+  const std::string line =
+      "the endpoint rejected the API key (HTTP 401) 3 times in a row: check "
+      "$CTXMAP_TEST_OPENAI_KEY";
+  EXPECT_TRUE(contains(s.stop_reason, line)) << s.stop_reason;
+  int with_line = 0;
+  for (const auto& r : records(run.dir)) {
+    EXPECT_EQ(r["status"], "failed");
+    with_line += contains(r["error"].get<std::string>(), line);
+  }
+  EXPECT_GE(with_line, clusters - 4);  // those in flight when it tripped keep their own 401
+}
+
+// The CLI as a user meets it: non-zero exit with the fail-fast line, reasoning.jsonl written.
+TEST(ReasonCli, ExitsNonZeroWhenObjectsFail) {
+  TempRun run;
+  FakeVlmServer server;
+  server.expect_schema = true;
+  ::setenv("CTXMAP_TEST_OPENAI_KEY", "sk-wrong-key-111", 1);
+  server.expected_openai_key = "sk-wrong-key-111";
+  for (int k = 0; k < 10; ++k)
+    server.push({.status = 403, .body = reasoning::testing::error_body(403, "forbidden")});
+  const auto [rc, out] =
+      run_cli("reason --recording " + ctxmap::testing::demo_recording().string() + " --run " +
+              run.dir.string() + " --backend openai --model gpt-test --base-url " +
+              server.openai_base_url() + " --api-key-env CTXMAP_TEST_OPENAI_KEY");
+  ::unsetenv("CTXMAP_TEST_OPENAI_KEY");
+  EXPECT_NE(rc, 0) << out;
+  EXPECT_TRUE(contains(out,
+                       "ctxmap: error: the endpoint rejected the API key (HTTP 403) 3 "
+                       "times in a row: check $CTXMAP_TEST_OPENAI_KEY"))
+      << out;
+  EXPECT_FALSE(contains(out, "sk-wrong-key-111")) << out;
+  EXPECT_LE(server.request_count(), 5);
+  EXPECT_EQ(count_status(records(run.dir), "failed"), cluster_count(run.dir));
+}
+
+// An --api-key-env naming an unset variable is an error before any request.
+TEST(ReasonCli, UnsetKeyVariableIsAnErrorBeforeAnyRequest) {
+  TempRun run;
+  FakeVlmServer server;
+  ::unsetenv("CTXMAP_TEST_UNSET_KEY");
+  const auto [rc, out] =
+      run_cli("reason --recording " + ctxmap::testing::demo_recording().string() + " --run " +
+              run.dir.string() + " --backend openai --model gpt-test --base-url " +
+              server.openai_base_url() + " --api-key-env CTXMAP_TEST_UNSET_KEY");
+  EXPECT_NE(rc, 0) << out;
+  EXPECT_TRUE(contains(out, "$CTXMAP_TEST_UNSET_KEY")) << out;
+  EXPECT_TRUE(contains(out, "not set")) << out;
+  EXPECT_EQ(server.request_count(), 0);
+  EXPECT_FALSE(fs::exists(run.dir / "reasoning.jsonl"));
+}
+
+// Retry-After: 100000 on every answer: each wait the stage makes is capped at max_backoff_s
+// (measured through the sleep seam, so nothing really waits).
+TEST(ReasoningStage, RetryAfterIsCappedAtMaxBackoff) {
+  TempRun run;
+  FakeVlmServer server;
+  server.expect_schema = true;
+  ReasoningConfig c = http_config("openai", server.openai_base_url());
+  c.retry.max_attempts = 3;
+  c.retry.initial_backoff_s = 0.05;
+  c.retry.max_backoff_s = 1.5;
+  c.max_in_flight = 1;
+  const int clusters = cluster_count(run.dir);
+  for (int k = 0; k < 3 * clusters; ++k)
+    server.push({.status = 429,
+                 .body = reasoning::testing::error_body(429, "slow down"),
+                 .retry_after = "100000"});
+  std::mutex m;
+  std::vector<double> sleeps;
+  ReasonStageSeams seams;
+  seams.sleep = [&](double s) {
+    std::lock_guard lock(m);
+    sleeps.push_back(s);
+  };
+  const auto s = run_reason_stage(demo(), c, run.dir, seams);
+  EXPECT_EQ(s.failed, clusters);
+  EXPECT_EQ(s.requests, 3 * clusters);  // 429 is no reason to stop the run
+  ASSERT_EQ(static_cast<int>(sleeps.size()), 2 * clusters);
+  for (double d : sleeps) EXPECT_EQ(d, 1.5);
+  EXPECT_TRUE(contains(records(run.dir)[0]["error"].get<std::string>(), "429"));
+}
+
+// The stage's deadline on an injected clock that only the retry waits advance: the first object
+// uses it up, every object ends failed with the deadline's line, and nothing is sent after it.
+TEST(ReasoningStage, DeadlineEndsTheRemainingObjectsFailed) {
+  TempRun run;
+  FakeVlmServer server;
+  server.expect_schema = true;
+  ReasoningConfig c = http_config("openai", server.openai_base_url());
+  c.deadline_s = 3;
+  c.max_in_flight = 1;
+  c.retry.max_attempts = 10;
+  c.retry.initial_backoff_s = 1;
+  c.retry.max_backoff_s = 1;
+  c.retry.jitter = 0;
+  for (int k = 0; k < 10; ++k)
+    server.push({.status = 500, .body = reasoning::testing::error_body(500, "busy")});
+  std::atomic<double> now{50.0};
+  ReasonStageSeams seams;
+  seams.clock = [&] { return now.load(); };
+  seams.sleep = [&](double s) { now = now + s; };
+  const auto s = run_reason_stage(demo(), c, run.dir, seams);
+  const int clusters = cluster_count(run.dir);
+  EXPECT_EQ(server.request_count(), 3);  // at 50, 51 and 52 s
+  EXPECT_EQ(s.failed, clusters);
+  const std::string line = "deadline passed (reasoning.deadline_s = 3 s)";
+  EXPECT_TRUE(contains(s.stop_reason, line)) << s.stop_reason;
+  for (const auto& r : records(run.dir))
+    EXPECT_TRUE(contains(r["error"].get<std::string>(), line)) << r["error"];
+}
+
+// A cache that cannot be written keeps every answer (and warns): it costs requests, not answers.
+TEST(ReasoningStage, CacheWriteFailureKeepsTheAnswer) {
+  TempRun run;
+  FakeVlmServer server;
+  server.expect_schema = true;
+  ReasoningConfig c = http_config("openai", server.openai_base_url());
+  c.cache_dir = (run.dir / "not_a_directory").string();
+  io::write_file_atomic(c.cache_dir, "a file where the cache directory should be");
+  const int clusters = cluster_count(run.dir);
+  for (int k = 0; k < clusters; ++k) server.push({.body = answer("pallet", "movable")});
+  ::testing::internal::CaptureStderr();
+  const auto s = run_reason_stage(demo(), c, run.dir);
+  const std::string err = ::testing::internal::GetCapturedStderr();
+  EXPECT_EQ(s.answered, clusters);
+  EXPECT_EQ(count_status(records(run.dir), "ok"), clusters);
+  EXPECT_TRUE(contains(err, "not cached")) << err;
+}
+
+// An exception in a worker (here: a damaged mask file) is that object's failed record and a
+// warning; every other object is answered and the run completes.
+TEST(ReasoningStage, WorkerExceptionIsThatObjectsRecord) {
+  TempRun run;
+  const auto observations = read_observations(run.dir / "observations.json");
+  const auto clusters = read_clusters(run.dir / "clusters.json");
+  const int broken_frame = observations.at(clusters.at(0).observations.at(0)).frame;
+  const fs::path broken = run.dir / "masks" / fmt::format("{:06d}.json", broken_frame);
+  io::write_file_atomic(broken, "{ not json");
+  std::set<int> hit;
+  for (const auto& cl : clusters)
+    for (int id : cl.observations)
+      if (observations.at(id).frame == broken_frame) hit.insert(cl.id);
+  ASSERT_LT(hit.size(), clusters.size());
+
+  FakeVlmServer server;
+  server.expect_schema = true;
+  ReasoningConfig c = http_config("openai", server.openai_base_url());
+  for (std::size_t k = 0; k < clusters.size(); ++k)
+    server.push({.body = answer("pallet", "movable")});
+  ::testing::internal::CaptureStderr();
+  const auto s = run_reason_stage(demo(), c, run.dir);
+  const std::string err = ::testing::internal::GetCapturedStderr();
+  EXPECT_EQ(s.failed, static_cast<int>(hit.size()));
+  EXPECT_EQ(s.answered, static_cast<int>(clusters.size() - hit.size()));
+  for (const auto& r : records(run.dir)) {
+    const bool damaged = hit.count(r["cluster"].get<int>()) > 0;
+    EXPECT_EQ(r["status"], damaged ? "failed" : "ok");
+    if (damaged) {
+      EXPECT_TRUE(contains(r["error"].get<std::string>(), broken.filename().string()))
+          << r["error"];
+    }
+  }
+  EXPECT_TRUE(contains(err, "warning")) << err;
+}
+
+TEST(ReasoningStage, ConfigIsValidatedFirst) {
+  ReasoningConfig c;
+  c.max_in_flight = 0;
+  try {
+    run_reason_stage(demo(), c, "/nonexistent/run");
+    ADD_FAILURE() << "accepted";
+  } catch (const core::Error& e) {
+    EXPECT_EQ(e.location().field, "reasoning.max_in_flight") << e.what();
+  }
+  c = {};
+  c.backend.base_url = "file:///etc/passwd";
+  EXPECT_THROW(run_reason_stage(demo(), c, "/nonexistent/run"), core::Error);
+}
+
+TEST(ReasoningStage, PromptWithoutOntologyPlaceholderNamesTheFile) {
+  TempRun run;
+  const fs::path prompts = run.dir / "my_prompts";
+  fs::create_directories(prompts);
+  fs::copy_file(fs::path(CTXMAP_SOURCE_DIR) / "prompts" / "ontology.yaml",
+                prompts / "ontology.yaml");
+  io::write_file_atomic(prompts / "direct_json.txt", "What is it?\n{{output_format}}\n");
+  ReasoningConfig c;
+  c.prompts_dir = prompts.string();
+  try {
+    run_reason_stage(demo(), c, run.dir);
+    ADD_FAILURE() << "accepted";
+  } catch (const core::Error& e) {
+    EXPECT_EQ(e.location().file, (prompts / "direct_json.txt").string());
+    EXPECT_TRUE(contains(e.what(), "{{ontology}}")) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(run.dir / "reasoning.jsonl"));
+  const auto resources = reason_stage_resources(c);
+  EXPECT_EQ(resources,
+            (std::vector<fs::path>{prompts / "direct_json.txt", prompts / "ontology.yaml"}));
+  ReasoningConfig cot;
+  cot.prompt = "cot";
+  for (const auto& p : reason_stage_resources(cot)) EXPECT_TRUE(fs::is_regular_file(p)) << p;
+  EXPECT_EQ(reason_stage_resources(cot).front().filename(), "cot_json.txt");
+}
+
+// prompt: cot under structured output: the schema sent starts with the reasoning field, and an
+// answer that reasons first is a well-formed answer.
+TEST(ReasoningStage, CotAsksForReasoningInsideTheJson) {
+  TempRun run;
+  FakeVlmServer server;
+  server.expect_schema = true;
+  ReasoningConfig c = http_config("openai", server.openai_base_url());
+  c.prompt = "cot";
+  const int clusters = cluster_count(run.dir);
+  const std::string reply = nlohmann::ordered_json{
+      {"reasoning", "View 1: wooden slats on the floor. View 2: same."},
+      {"object_class", "pallet"},
+      {"movability", "movable"},
+      {"short_explanation",
+       "a loose pallet"}}.dump();
+  for (int k = 0; k < clusters; ++k) server.push({.body = reply});
+  const auto s = run_reason_stage(demo(), c, run.dir);
+  EXPECT_EQ(s.answered, clusters);
+  const auto requests = server.requests();
+  ASSERT_FALSE(requests.empty());
+  const auto& schema = requests[0].body["response_format"]["json_schema"]["schema"];
+  EXPECT_EQ(schema["required"][0], "reasoning");
+  const std::string prompt = requests[0].body["messages"][0]["content"][0]["text"];
+  EXPECT_TRUE(contains(prompt, "\"reasoning\": ")) << prompt;
   EXPECT_TRUE(server.violations().empty()) << server.violations().front();
 }
 

@@ -25,6 +25,18 @@ void expect_unknown(const ParsedAnswer& a, const std::string& reason_part) {
   EXPECT_NE(a.reason.find(reason_part), std::string::npos) << a.reason;
 }
 
+// The CoT answer form: the reasoning comes first, inside the answer object.
+TEST(AnswerParser, ReasoningFieldFirstIsAccepted) {
+  const ParsedAnswer a = parse_answer(
+      R"({"reasoning": "View 1: a wooden {pallet} on the floor, no wheels.", )"
+      R"("object_class": "pallet", "movability": "movable", "short_explanation": "loose"})",
+      shipped());
+  EXPECT_EQ(a.status, AnswerStatus::kOk);
+  EXPECT_EQ(a.object_class, "pallet");
+  EXPECT_EQ(a.movability, Movability::kMovable);
+  EXPECT_TRUE(a.reason.empty()) << a.reason;
+}
+
 TEST(AnswerParser, ValidJson) {
   const ParsedAnswer a = parse_answer(R"({"object_class": "pallet", "movability": "movable", )"
                                       R"("short_explanation": "On the floor."})",

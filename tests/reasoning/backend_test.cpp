@@ -243,18 +243,60 @@ TEST_P(BackendTest, KeyIsSentButNeverInErrors) {
   EXPECT_TRUE(server_.violations().empty()) << ::testing::PrintToString(server_.violations());
 }
 
+// The backends themselves send no key header when their variable is unset (a local server); the
+// factory decides whether that is allowed (ExplicitKeyVariableMustBeSet).
 TEST_P(BackendTest, NoKeySendsNoKeyHeader) {
   unsetenv(kKeyEnv);
   server_.expected_openai_key.clear();
   server_.expected_gemini_key.clear();
   server_.push({.status = 200, .body = kAnswer});
-  const VlmAttempt a = backend()->attempt(make_request());
+  std::unique_ptr<VlmBackend> b;
+  if (openai())
+    b = std::make_unique<OpenAiBackend>(
+        OpenAiConfig{.base_url = server_.openai_base_url(), .api_key_env = kKeyEnv});
+  else
+    b = std::make_unique<GeminiBackend>(
+        GeminiConfig{.base_url = server_.gemini_base_url(), .api_key_env = kKeyEnv});
+  const VlmAttempt a = b->attempt(make_request());
   ASSERT_TRUE(a.reply) << a.error;
   const auto received = server_.requests();
   ASSERT_EQ(received.size(), 1u);
   EXPECT_TRUE(received[0].authorization.empty());
   EXPECT_TRUE(received[0].goog_api_key.empty());
   EXPECT_TRUE(server_.violations().empty()) << ::testing::PrintToString(server_.violations());
+}
+
+// A variable the user named is meant to hold a key: unset (or empty) is an error before any
+// request, naming the variable. The default variable unset is only a warning (local servers).
+TEST_P(BackendTest, ExplicitKeyVariableMustBeSet) {
+  unsetenv(kKeyEnv);
+  try {
+    backend();
+    ADD_FAILURE() << "no error";
+  } catch (const core::Error& e) {
+    EXPECT_TRUE(contains(e.what(), kKeyEnv)) << e.what();
+    EXPECT_EQ(e.location().field, "reasoning.backend.api_key_env");
+  }
+  setenv(kKeyEnv, "", 1);
+  EXPECT_THROW(backend(), core::Error);
+  EXPECT_EQ(server_.request_count(), 0);
+
+  BackendConfig c;
+  c.backend = openai() ? "openai" : "gemini";
+  const std::string var = api_key_env_of(c);
+  EXPECT_EQ(var, openai() ? "OPENAI_API_KEY" : "GEMINI_API_KEY");
+  const char* saved = std::getenv(var.c_str());
+  const std::string saved_value = saved ? saved : "";
+  unsetenv(var.c_str());
+  const std::string warning = check_api_key(c);
+  EXPECT_TRUE(contains(warning, var)) << warning;
+  EXPECT_NO_THROW(make_http_backend(c));
+  setenv(var.c_str(), "some-key", 1);
+  EXPECT_EQ(check_api_key(c), "");
+  if (saved)
+    setenv(var.c_str(), saved_value.c_str(), 1);
+  else
+    unsetenv(var.c_str());
 }
 
 TEST_P(BackendTest, StructuredOutputCarriesTheSchema) {
@@ -383,6 +425,29 @@ TEST(BackendFactory, OracleAndUnknownAreNotHttpBackends) {
   EXPECT_THROW(make_http_backend(c), core::Error);
   c.backend = "gemini";
   EXPECT_EQ(make_http_backend(c)->name(), "gemini");
+}
+
+// OpenAI's reasoning models reject max_tokens; local servers know only max_tokens.
+TEST(BackendFactory, MaxTokensFieldFollowsTheServer) {
+  const auto field = [](const std::string& base_url, const std::string& choice) {
+    BackendConfig c;
+    c.backend = "openai";
+    c.base_url = base_url;
+    c.api_key_env = "";
+    c.max_tokens_field = choice;
+    const auto b = make_http_backend(c);
+    const auto body =
+        nlohmann::json::parse(dynamic_cast<const OpenAiBackend&>(*b).request_body(make_request()));
+    EXPECT_NE(body.contains("max_tokens"), body.contains("max_completion_tokens"));
+    const std::string name = body.contains("max_tokens") ? "max_tokens" : "max_completion_tokens";
+    EXPECT_EQ(body.at(name), 256);
+    return name;
+  };
+  EXPECT_EQ(field("", "auto"), "max_completion_tokens");
+  EXPECT_EQ(field("https://api.openai.com/v1", "auto"), "max_completion_tokens");
+  EXPECT_EQ(field("http://127.0.0.1:8000/v1", "auto"), "max_tokens");
+  EXPECT_EQ(field("http://127.0.0.1:8000/v1", "max_completion_tokens"), "max_completion_tokens");
+  EXPECT_EQ(field("https://api.openai.com/v1", "max_tokens"), "max_tokens");
 }
 
 TEST(BackendFactory, ConfigDocumentsItsDefaults) {

@@ -18,6 +18,7 @@
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
@@ -129,14 +130,20 @@ class FakeVlmServer {
   bool expect_schema = false;
   int latency_ms = 0;  // added to every request
 
-  FakeVlmServer() {
+  // port 0: any free port; otherwise that one (a test restarts an endpoint at its old address).
+  explicit FakeVlmServer(int port = 0) {
     server_.Post(
         "/v1/chat/completions",
         [this](const httplib::Request& req, httplib::Response& res) { serve_openai(req, res); });
     server_.Post(
         R"(/v1beta/models/([^/]+):generateContent)",
         [this](const httplib::Request& req, httplib::Response& res) { serve_gemini(req, res); });
-    port_ = server_.bind_to_any_port("127.0.0.1");
+    if (port == 0)
+      port_ = server_.bind_to_any_port("127.0.0.1");
+    else if (server_.bind_to_port("127.0.0.1", port))
+      port_ = port;
+    else
+      throw std::runtime_error("fake VLM server: cannot bind port " + std::to_string(port));
     thread_ = std::thread([this] { server_.listen_after_bind(); });
     // httplib's stop() does nothing before the accept loop runs, so a server destroyed right away
     // would leave its thread listening forever.
@@ -209,8 +216,13 @@ class FakeVlmServer {
       r.body = body;
       if (!body.contains("model") || !body["model"].is_string() || body["model"].empty())
         violation("openai: no model");
-      if (!body.contains("max_tokens") || !body["max_tokens"].is_number_integer())
-        violation("openai: no integer max_tokens");
+      // One length limit: max_completion_tokens (OpenAI) or max_tokens (local servers).
+      const char* limit =
+          body.contains("max_completion_tokens") ? "max_completion_tokens" : "max_tokens";
+      if (!body.contains(limit) || !body[limit].is_number_integer())
+        violation("openai: no integer max_completion_tokens or max_tokens");
+      else if (body.contains("max_tokens") && body.contains("max_completion_tokens"))
+        violation("openai: both max_tokens and max_completion_tokens");
       if (!body.contains("temperature") || !body["temperature"].is_number())
         violation("openai: no temperature");
       const auto& messages = body.value("messages", nlohmann::json());

@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
+#include <fstream>
 #include <string>
+#include <vector>
 
 #include "ctxmap/core/error.hpp"
 
@@ -56,10 +59,12 @@ TEST_P(ShippedPrompt, RendersWithEveryPlaceholderReplaced) {
 
 TEST_P(ShippedPrompt, OutputFormatHasNoClassExamples) {
   const Ontology o = with_functional_state();
-  const std::string section =
-      output_section(render_prompt(load_prompt_template(kSource + "/prompts/" + GetParam()), o, 2));
+  // The form the stage renders each prompt with (cot_json.txt for prompt: cot).
+  const AnswerForm form = answer_form(std::string(GetParam()).substr(0, 3));
+  const std::string section = output_section(
+      render_prompt(load_prompt_template(kSource + "/prompts/" + GetParam()), o, 2, form));
   ASSERT_FALSE(section.empty());
-  EXPECT_TRUE(contains(section, output_format(o)));
+  EXPECT_TRUE(contains(section, output_format(o, form)));
   for (core::Movability m : kOntologyClasses)
     for (const std::string& example : o.definition(m).examples)
       EXPECT_FALSE(contains(section, example)) << example;
@@ -104,6 +109,45 @@ TEST(Prompt, PlaceholdersAndErrors) {
   EXPECT_THROW(render_prompt("{{ontology", o, 1), core::Error);
   EXPECT_THROW(render_prompt("{{views}}", o, 0), core::Error);
   EXPECT_THROW(load_prompt_template("/nonexistent/prompt.txt"), core::Error);
+}
+
+// A template without {{ontology}} would send the model no class definitions: an error naming the
+// file, as the stage meets it when it loads the configured prompt.
+TEST(Prompt, TemplateWithoutOntologyPlaceholderNamesTheFile) {
+  const std::string path = ::testing::TempDir() + "/ctxmap_prompt_no_ontology.txt";
+  {
+    std::ofstream out(path);
+    out << "Classify the object.\n{{output_format}}\n";
+  }
+  try {
+    load_prompt_template(path);
+    ADD_FAILURE() << "accepted";
+  } catch (const core::Error& e) {
+    EXPECT_EQ(e.location().file, path);
+    EXPECT_TRUE(contains(e.what(), "{{ontology}}")) << e.what();
+  }
+  std::remove(path.c_str());
+}
+
+// Under JSON-only output the CoT reasoning has to live in the answer: a `reasoning` string, the
+// first field, which the cot prompt asks for.
+TEST(AnswerSchema, CotPutsReasoningFirst) {
+  EXPECT_EQ(answer_form("cot"), AnswerForm::kReasoningFirst);
+  EXPECT_EQ(answer_form("direct"), AnswerForm::kAnswerOnly);
+  const nlohmann::ordered_json s = answer_schema(shipped(), AnswerForm::kReasoningFirst);
+  std::vector<std::string> order;
+  for (const auto& [key, value] : s["properties"].items()) order.push_back(key);
+  EXPECT_EQ(order, (std::vector<std::string>{"reasoning", "object_class", "movability",
+                                             "short_explanation"}));
+  EXPECT_EQ(s["required"][0], "reasoning");
+  EXPECT_EQ(s["properties"]["reasoning"]["type"], "string");
+  EXPECT_EQ(answer_schema(shipped()), answer_schema(shipped(), AnswerForm::kAnswerOnly));
+  EXPECT_EQ(output_format(shipped(), AnswerForm::kReasoningFirst).rfind("{\"reasoning\": ", 0), 0u);
+  const std::string prompt = render_prompt(load_prompt_template(kSource + "/prompts/cot_json.txt"),
+                                           shipped(), 2, AnswerForm::kReasoningFirst);
+  EXPECT_TRUE(contains(prompt, "\"reasoning\" field")) << prompt;
+  EXPECT_FALSE(contains(prompt, "After your reasoning")) << prompt;
+  EXPECT_TRUE(contains(prompt, output_format(shipped(), AnswerForm::kReasoningFirst)));
 }
 
 TEST(AnswerSchema, StrictModeShape) {
