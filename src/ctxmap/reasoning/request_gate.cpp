@@ -55,6 +55,12 @@ std::optional<std::string> RequestGate::acquire() {
   return std::nullopt;
 }
 
+void RequestGate::abandon() {
+  std::lock_guard lock(mutex_);
+  --in_flight_;
+  changed_.notify_all();
+}
+
 void RequestGate::release(const VlmAttempt& a) {
   std::lock_guard lock(mutex_);
   --in_flight_;

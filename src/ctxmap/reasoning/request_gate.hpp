@@ -38,6 +38,8 @@ class RequestGate {
   // flight: then `release` must follow.
   std::optional<std::string> acquire();
   void release(const VlmAttempt& attempt);
+  // Ends an acquired attempt that gave no result (the backend threw): counts nothing.
+  void abandon();
   // Non-blocking: why nothing may be sent any more, or nullopt.
   std::optional<std::string> refusal() const;
   double remaining_s() const;

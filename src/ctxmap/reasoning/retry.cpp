@@ -48,7 +48,13 @@ QueryOutcome query_with_retries(const VlmBackend& backend, const VlmRequest& req
       // The last attempt before the deadline gets what is left of it (curl's floor is 1 ms).
       r.timeout_s = std::min(r.timeout_s, std::max(gate->remaining_s(), 0.001));
     }
-    const VlmAttempt a = backend.attempt(r);
+    VlmAttempt a;
+    try {
+      a = backend.attempt(r);
+    } catch (...) {
+      if (gate) gate->abandon();  // a waiting thread must not wait for this attempt forever
+      throw;
+    }
     if (gate) gate->release(a);
     ++outcome.attempts;
     outcome.last_http_status = a.http_status;
