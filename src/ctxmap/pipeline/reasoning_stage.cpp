@@ -255,7 +255,10 @@ void prepare(StageContext& ctx) {
   if (!key_warning.empty()) std::cerr << "ctxmap: warning: reason: " << key_warning << '\n';
   ctx.backend = reasoning::make_http_backend(config.backend);
   ctx.gate.emplace(
-      reasoning::GateConfig{config.fail_fast_after, config.deadline_s, config.backend.base_url,
+      reasoning::GateConfig{config.fail_fast_after, config.deadline_s,
+                            config.backend.base_url.empty()
+                                ? "the " + config.backend.backend + " default endpoint"
+                                : config.backend.base_url,
                             reasoning::api_key_env_of(config.backend), key_warning.empty()},
       ctx.seams.clock);
 }
