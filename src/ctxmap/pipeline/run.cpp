@@ -40,19 +40,6 @@ struct RunContext {
   bool has_gt = false;
 };
 
-// MERGE: replaced by io::true_trajectory and reason_stage_resources from the other branches.
-core::Trajectory true_trajectory_tmp(const io::Recording& rec) {
-  core::Trajectory gt;
-  for (std::size_t i = 0; i < rec.frames().size(); ++i)
-    gt.push_back({rec.frames()[i].index, rec.frames()[i].stamp_ns, rec.ground_truth()->poses[i]});
-  return gt;
-}
-std::vector<fs::path> reason_stage_resources_tmp(const ReasoningConfig& c) {
-  const fs::path dir =
-      c.prompts_dir.empty() ? fs::path(CTXMAP_PROMPTS_DIR) : fs::path(c.prompts_dir);
-  return {fs::absolute(dir / (c.prompt + "_json.txt")), fs::absolute(dir / "ontology.yaml")};
-}
-
 std::vector<fs::path> recording_inputs(const RunContext& c, io::RecordingParts parts) {
   parts.ground_truth = parts.ground_truth && c.has_gt;
   return io::recording_files(c.rec, parts);
@@ -129,7 +116,7 @@ Stage reason_stage(const RunContext& c) {
   // The oracle answers from the ground truth's objects.
   s.inputs.recording_files = recording_inputs(
       c, {.images = true, .ground_truth = c.config.reasoning.backend.backend == "oracle"});
-  s.inputs.resources = reason_stage_resources_tmp(c.config.reasoning);
+  s.inputs.resources = reason_stage_resources(c.config.reasoning);
   s.run = [&c] {
     const auto r = run_reason_stage(c.rec, c.config.reasoning, c.out);
     StageOutcome o{{{"objects", r.objects},
@@ -139,8 +126,8 @@ Stage reason_stage(const RunContext& c) {
                     {"cache_hits", r.cache_hits},
                     {"requests", r.requests}}};
     if (r.failed > 0)
-      o.incomplete = fmt::format("{} of {} objects got no answer (reasoning.jsonl says why)",
-                                 r.failed, r.objects);
+      o.incomplete = fmt::format("{} of {} objects got no answer ({})", r.failed, r.objects,
+                                 r.stop_reason.empty() ? "reasoning.jsonl says why" : r.stop_reason);
     return o;
   };
   return s;
