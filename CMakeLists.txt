@@ -32,22 +32,25 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 
 include(cmake/ctxmap_module.cmake)
 
-# Modules in dependency order; each is a static library ctxmap_<name> built from src/ctxmap/<name>/.
+# Modules in dependency order; each is a static library ctxmap_<name> built from src/ctxmap/<name>/
+# and links exactly the modules its sources #include (docs/architecture.md has the same order).
 ctxmap_module(core DEPS Eigen3::Eigen yaml-cpp fmt::fmt Threads::Threads)
 ctxmap_module(io DEPS ctxmap_core ${OpenCV_LIBS} nlohmann_json::nlohmann_json)
 ctxmap_module(sim DEPS ctxmap_core ctxmap_io ${OpenCV_LIBS} TBB::tbb)
 ctxmap_module(slam DEPS ctxmap_core ctxmap_io ${OpenCV_LIBS} TBB::tbb)
-ctxmap_module(eval DEPS ctxmap_core ctxmap_io ctxmap_slam)
 ctxmap_module(perception DEPS ctxmap_core ctxmap_io ${OpenCV_LIBS} TBB::tbb)
 ctxmap_module(association DEPS ctxmap_core ctxmap_io)
 ctxmap_module(reasoning DEPS ctxmap_core ctxmap_io ctxmap_perception ctxmap_association ${OpenCV_LIBS} yaml-cpp nlohmann_json::nlohmann_json CURL::libcurl OpenSSL::Crypto)
 ctxmap_module(fusion DEPS ctxmap_core ctxmap_io ctxmap_association)
-ctxmap_module(viz DEPS ctxmap_core ctxmap_io ctxmap_sim ctxmap_slam ctxmap_fusion ${OpenCV_LIBS})
-ctxmap_module(pipeline DEPS ctxmap_core ctxmap_io ctxmap_sim ctxmap_viz ctxmap_slam ctxmap_eval ctxmap_perception ctxmap_association ctxmap_reasoning ctxmap_fusion)
+ctxmap_module(eval DEPS ctxmap_core ctxmap_io ctxmap_fusion)
+ctxmap_module(viz DEPS ctxmap_core ctxmap_io ctxmap_slam ctxmap_fusion ${OpenCV_LIBS})
+ctxmap_module(pipeline DEPS ctxmap_core ctxmap_io ctxmap_sim ctxmap_slam ctxmap_perception ctxmap_association ctxmap_reasoning ctxmap_fusion ctxmap_eval ctxmap_viz)
 
-# Prompt templates and the ontology are read at run time from the source tree unless the config
-# names another directory (reasoning.prompts_dir).
-target_compile_definitions(ctxmap_pipeline PUBLIC CTXMAP_PROMPTS_DIR="${PROJECT_SOURCE_DIR}/prompts")
+# Prompts, the ontology and scenes are found at run time relative to the executable
+# (core/resources.hpp). Only that one file knows the checkout, as a fallback for binaries that run
+# from this build tree; every other object stays independent of where the checkout lies.
+set_source_files_properties(src/ctxmap/core/resources.cpp PROPERTIES COMPILE_DEFINITIONS
+  "CTXMAP_BUILD_DIR=\"${PROJECT_BINARY_DIR}\";CTXMAP_SOURCE_TREE=\"${PROJECT_SOURCE_DIR}\"")
 
 add_subdirectory(apps)
 
@@ -58,3 +61,5 @@ endif()
 if(CTXMAP_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+
+include(cmake/ctxmap_install.cmake)

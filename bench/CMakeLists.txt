@@ -13,3 +13,8 @@ target_include_directories(bench_reasoning PRIVATE ${PROJECT_SOURCE_DIR}/tests $
 target_link_libraries(bench_reasoning PRIVATE ${HTTPLIB_LIBRARY})
 target_compile_definitions(bench_reasoning PRIVATE CPPHTTPLIB_OPENSSL_SUPPORT CPPHTTPLIB_ZLIB_SUPPORT
                            CPPHTTPLIB_BROTLI_SUPPORT)
+
+# The parser benchmark replays the io fuzz test's corruptions on its synthetic recording.
+find_package(GTest REQUIRED)
+target_include_directories(bench_parsers PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_link_libraries(bench_parsers PRIVATE GTest::gtest)

@@ -13,8 +13,13 @@ add_test(NAME record_demo_hall
                  --out ${CTXMAP_DEMO_RECORDING} --force)
 set_tests_properties(record_demo_hall PROPERTIES FIXTURES_SETUP demo_hall TIMEOUT 300)
 
+# ctxmap_test_module(<name> [EXCLUDE <files...>]): test_<name> from tests/<name>/*.cpp.
 function(ctxmap_test_module name)
+  cmake_parse_arguments(ARG "" "" "EXCLUDE;LABELS" ${ARGN})
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cpp)
+  foreach(excluded ${ARG_EXCLUDE})
+    list(REMOVE_ITEM sources ${CMAKE_CURRENT_SOURCE_DIR}/${excluded})
+  endforeach()
   if(NOT sources)
     return()
   endif()
@@ -26,14 +31,30 @@ function(ctxmap_test_module name)
     CTXMAP_SHARED_DATA_DIR="${CTXMAP_SHARED_DATA_DIR}"
     CTXMAP_BINARY="$<TARGET_FILE:ctxmap>")
   add_dependencies(test_${name} ctxmap)
+  if(NOT ARG_LABELS)
+    set(ARG_LABELS ${name})
+  endif()
   gtest_discover_tests(test_${name} DISCOVERY_TIMEOUT 60
-    PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED demo_hall
+    PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED demo_hall LABELS "${ARG_LABELS}"
                ENVIRONMENT "CTXMAP_DEMO_RECORDING=${CTXMAP_DEMO_RECORDING}")
 endfunction()
 
-foreach(module core io sim slam eval perception association reasoning fusion viz pipeline apps)
+foreach(module core io sim slam eval perception association reasoning fusion viz pipeline)
   ctxmap_test_module(${module})
 endforeach()
+ctxmap_test_module(apps EXCLUDE apps/install_test.cpp)
+
+# `cmake --install` of this build tree into a temporary prefix, then the installed binary against
+# the loopback fake VLM (ctest -L install).
+add_executable(test_install apps/install_test.cpp)
+target_link_libraries(test_install PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)
+target_include_directories(test_install PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(test_install PRIVATE
+  CTXMAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  CTXMAP_BUILD_TREE="${PROJECT_BINARY_DIR}"
+  CTXMAP_CMAKE_COMMAND="${CMAKE_COMMAND}")
+add_dependencies(test_install ctxmap)
+gtest_discover_tests(test_install DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS install)
 
 # The reasoning tests run the VLM backends against a cpp-httplib server on loopback. Debian's
 # shared library is built with OpenSSL, zlib and Brotli, so the header must see the same macros.
@@ -41,7 +62,7 @@ if(NOT HTTPLIB_INCLUDE_DIR OR NOT HTTPLIB_LIBRARY)
   message(FATAL_ERROR "cpp-httplib not found (install libcpp-httplib-dev)")
 endif()
 # The pipeline tests run the reasoning stage against the same server.
-foreach(t test_reasoning test_pipeline)
+foreach(t test_reasoning test_pipeline test_install)
   if(TARGET ${t})
     target_include_directories(${t} PRIVATE ${HTTPLIB_INCLUDE_DIR})
     target_link_libraries(${t} PRIVATE ${HTTPLIB_LIBRARY})

@@ -7,6 +7,7 @@
 
 #include "commands.hpp"
 #include "ctxmap/core/error.hpp"
+#include "ctxmap/core/resources.hpp"
 #include "ctxmap/io/recording.hpp"
 #include "ctxmap/pipeline/config.hpp"
 #include "ctxmap/pipeline/reasoning_stage.hpp"
@@ -88,7 +89,8 @@ void register_reason(CLI::App& app) {
     auto& rc = config.reasoning;
     if (rc.backend.backend == "oracle")
       throw core::Error("vlm-check talks to a model: pass --backend openai|gemini (and --model)");
-    const std::string prompts = rc.prompts_dir.empty() ? CTXMAP_PROMPTS_DIR : rc.prompts_dir;
+    const std::string prompts =
+        rc.prompts_dir.empty() ? core::resource_dir("prompts").string() : rc.prompts_dir;
     const auto ontology = reasoning::load_ontology(prompts + "/ontology.yaml");
     // A picture anyone can name: an orange box on a grey floor, in the green mask of a view.
     cv::Mat image(240, 320, CV_8UC3, cv::Scalar(150, 150, 150));

@@ -1,9 +1,12 @@
 // The CLI as a user meets it: help, one-line errors naming file, line and field, non-zero exits,
 // and no output left behind when a command fails, and `ctxmap run` resuming after a SIGKILL.
+#include <arpa/inet.h>
 #include <fcntl.h>
 #include <gtest/gtest.h>
+#include <netinet/in.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -199,14 +202,52 @@ TEST(Cli, SlamInputErrorsAreOneLine) {
 
 namespace {
 
-// `ctxmap run` killed with SIGKILL while its second stage runs, then run again: the completed
-// stage is not redone, the interrupted one is, and the run finishes with every artifact.
+// A loopback TCP port that takes connections (the kernel completes them from the backlog) and
+// never answers, so a VLM request to it blocks for as long as the client is willing to wait.
+class SilentServer {
+ public:
+  SilentServer() {
+    fd_ = socket(AF_INET, SOCK_STREAM, 0);
+    sockaddr_in addr{};
+    addr.sin_family = AF_INET;
+    addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    socklen_t len = sizeof addr;
+    if (fd_ < 0 || bind(fd_, reinterpret_cast<sockaddr*>(&addr), len) != 0 ||
+        listen(fd_, 64) != 0 || getsockname(fd_, reinterpret_cast<sockaddr*>(&addr), &len) != 0)
+      return;
+    port_ = ntohs(addr.sin_port);
+  }
+  ~SilentServer() {
+    if (fd_ >= 0) close(fd_);
+  }
+  SilentServer(const SilentServer&) = delete;
+  SilentServer& operator=(const SilentServer&) = delete;
+  int port() const { return port_; }
+
+ private:
+  int fd_ = -1;
+  int port_ = 0;
+};
+
+// `ctxmap run` killed with SIGKILL inside its reason stage, then run again: the completed stages
+// are not redone, the interrupted one is, and the run finishes with every artifact. The first run
+// asks a VLM that never answers, so once stages/cluster.json appears the process can only be
+// inside the reason stage: no guess about how long any stage takes.
 TEST(Cli, RunKilledMidwayResumesWithoutRedoingCompletedStages) {
   TempDir dir;
+  SilentServer vlm;
+  ASSERT_GT(vlm.port(), 0);
   const std::string rec = ctxmap::testing::demo_recording().string();
-  const std::string out = (dir.path / "run").string();
+  const fs::path out = dir.path / "run";
+  const fs::path config = dir.path / "silent_vlm.yaml";
+  std::ofstream(config) << "reasoning:\n  max_in_flight: 1\n  backend:\n    backend: openai\n"
+                        << "    model: silent\n    api_key_env: CTXMAP_TEST_SILENT_KEY\n"
+                        << "    base_url: http://127.0.0.1:" << vlm.port() << "/v1\n"
+                        << "    timeout_s: 3600\n";
+  setenv("CTXMAP_TEST_SILENT_KEY", "not-a-secret", 1);
   const std::string binary = CTXMAP_BINARY;
-  std::vector<std::string> args = {binary, "run", "--recording", rec, "--out", out};
+  std::vector<std::string> args = {binary,  "run",        "--recording", rec,
+                                   "--out", out.string(), "--config",    config.string()};
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -216,23 +257,36 @@ TEST(Cli, RunKilledMidwayResumesWithoutRedoingCompletedStages) {
   pid_t pid = 0;
   ASSERT_EQ(posix_spawn(&pid, binary.c_str(), &actions, nullptr, argv.data(), environ), 0);
   posix_spawn_file_actions_destroy(&actions);
-  // The slam stage's manifest is written when it completes; segment takes seconds after it.
-  const fs::path slam_done = fs::path(out) / "stages" / "slam.json";
-  for (int i = 0; i < 60000 && !fs::exists(slam_done); ++i)
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
-  ASSERT_TRUE(fs::exists(slam_done)) << "slam never completed";
-  kill(pid, SIGKILL);
+  // Polls for the manifest of the last stage before reason; the bound only stops a broken run
+  // from hanging the test, it is not a performance expectation.
+  const fs::path cluster_done = out / "stages" / "cluster.json";
   int status = 0;
+  bool exited = false;
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::minutes(30);
+  while (!fs::exists(cluster_done) && std::chrono::steady_clock::now() < give_up) {
+    if (waitpid(pid, &status, WNOHANG) == pid) {
+      exited = true;
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  ASSERT_FALSE(exited) << "ctxmap run exited before it reached the reason stage";
+  kill(pid, SIGKILL);
   waitpid(pid, &status, 0);
-  ASSERT_TRUE(WIFSIGNALED(status)) << "ctxmap run finished before it could be killed";
-  EXPECT_FALSE(fs::exists(fs::path(out) / "stages" / "segment.json"));
+  ASSERT_TRUE(fs::exists(cluster_done)) << "cluster never completed";
+  ASSERT_TRUE(WIFSIGNALED(status)) << "ctxmap run finished although its VLM never answered";
+  EXPECT_FALSE(fs::exists(out / "stages" / "reason.json"));
 
-  const Result again = run("run --recording " + rec + " --out " + out);
+  // The default configuration (oracle VLM) changes only the reasoning section.
+  const Result again = run("run --recording " + rec + " --out " + out.string());
   ASSERT_EQ(again.code, 0) << again.out;
-  EXPECT_NE(again.out.find("slam     unchanged, skipped"), std::string::npos) << again.out;
-  EXPECT_EQ(again.out.find("segment  unchanged, skipped"), std::string::npos) << again.out;
+  for (const char* stage : {"slam     unchanged, skipped", "segment  unchanged, skipped",
+                            "cluster  unchanged, skipped"})
+    EXPECT_NE(again.out.find(stage), std::string::npos) << stage << "\n" << again.out;
+  EXPECT_EQ(again.out.find("reason   unchanged, skipped"), std::string::npos) << again.out;
+  EXPECT_TRUE(fs::exists(out / "stages" / "reason.json"));
   for (const char* f : {"semantic_map.ply", "objects.json", "metrics.json", "run_summary.json"})
-    EXPECT_TRUE(fs::exists(fs::path(out) / f)) << f;
+    EXPECT_TRUE(fs::exists(out / f)) << f;
 }
 
 }  // namespace

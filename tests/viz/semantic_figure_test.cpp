@@ -156,34 +156,5 @@ TEST(SemanticFigure, SideBySide) {
   EXPECT_EQ(s.at<cv::Vec3b>(band + 95, s.cols - 60), cv::Vec3b(255, 255, 255));  // padding
 }
 
-// Writes the figures a person should look at to CTXMAP_FIGURE_DIR when that is set.
-TEST(SemanticFigure, WritesFiguresForInspection) {
-  const char* dir = std::getenv("CTXMAP_FIGURE_DIR");
-  if (!dir) GTEST_SKIP() << "set CTXMAP_FIGURE_DIR to write the figures";
-  // Every class of the demo scenes, so the palette and the legend can be judged at once.
-  auto pts = points();
-  const char* names[] = {
-      "charging station", "transfer station", "conveyor", "barrier", "box", "container",
-      "pallet jack",      "tool cabinet",     "amr",      "person",  "wall"};
-  int inst = 10;
-  for (const char* n : names) {
-    for (int i = 0; i < 6; ++i)
-      pts.push_back(
-          point(-0.3 + 0.45 * (inst - 10), 1.4 + 0.05 * i, n, inst, core::Movability::kMobile));
-    ++inst;
-  }
-  SemanticFigureOptions o;
-  o.title = "semantic map";
-  o.absent_from_gt = {"forklift"};
-  o.wrong_instances = {1};
-  const cv::Mat sem = render_semantic_map(grid(), pts, o);
-  o.title = "movability map";
-  const cv::Mat mov = render_movability_map(grid(), pts, o);
-  write_png(std::filesystem::path(dir) / "semantic.png", sem);
-  write_png(std::filesystem::path(dir) / "movability.png", mov);
-  write_png(std::filesystem::path(dir) / "side_by_side.png",
-            side_by_side(sem, mov, "prediction", "ground truth"));
-}
-
 }  // namespace
 }  // namespace ctxmap::viz

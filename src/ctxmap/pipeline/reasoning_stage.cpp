@@ -14,6 +14,7 @@
 
 #include "ctxmap/core/error.hpp"
 #include "ctxmap/core/progress.hpp"
+#include "ctxmap/core/resources.hpp"
 #include "ctxmap/io/atomic_write.hpp"
 #include "ctxmap/perception/mask_io.hpp"
 #include "ctxmap/perception/mask_piece.hpp"
@@ -108,7 +109,7 @@ struct ObjectRecord {
 };
 
 std::string prompts_dir_of(const ReasoningConfig& config) {
-  return config.prompts_dir.empty() ? std::string(CTXMAP_PROMPTS_DIR) : config.prompts_dir;
+  return config.prompts_dir.empty() ? core::resource_dir("prompts").string() : config.prompts_dir;
 }
 
 // The ground truth as an answer, in the format a model would give it.

@@ -26,7 +26,7 @@ struct ReasoningConfig {
   reasoning::BackendConfig backend;
   std::string prompt = "direct";
   std::string
-      prompts_dir;  // empty: the prompts/ directory of the source tree ctxmap was built from
+      prompts_dir;  // empty: core::resource_dir("prompts") (<exe dir>/../share/ctxmap/prompts, ...)
   int max_in_flight = 4;
   std::string cache_dir;  // empty: <run>/cache/vlm; "none": no cache
   reasoning::RetryConfig retry;
@@ -41,8 +41,8 @@ void visit_fields(V& v, ReasoningConfig& c) {
            "direct: answer in JSON at once (prompts/direct_json.txt); cot: perception, multi-view "
            "aggregation and reasoning before the JSON (prompts/cot_json.txt)");
   v.field("prompts_dir", c.prompts_dir,
-          "directory with direct_json.txt, cot_json.txt and ontology.yaml; empty: the prompts/ "
-          "directory of the source tree ctxmap was built from");
+          "directory with direct_json.txt, cot_json.txt and ontology.yaml; empty: prompts/ under "
+          "$CTXMAP_SHARE_DIR, else <exe dir>/../share/ctxmap (from a build tree: the source's)");
   v.field("max_in_flight", c.max_in_flight, "requests at the VLM at the same time");
   v.field("cache_dir", c.cache_dir,
           "answer cache directory; empty: <run>/cache/vlm; none: no cache");
