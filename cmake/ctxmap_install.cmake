@@ -2,6 +2,9 @@
 # The layout is fixed, not GNUInstallDirs': core/resources.cpp looks for the data at
 # <exe dir>/../share/ctxmap/, so bin/ and share/ctxmap/ must stay siblings.
 
+# Packaging needs only the CLI, not every test and benchmark (scripts/package builds ctxmap first).
+set(CMAKE_SKIP_INSTALL_ALL_DEPENDENCY ON)
+
 install(TARGETS ctxmap RUNTIME DESTINATION bin)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/prompts/ DESTINATION share/ctxmap/prompts)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/scenes/ DESTINATION share/ctxmap/scenes)
@@ -39,7 +42,7 @@ if(CTXMAP_DPKG_SHLIBDEPS)
 else()
   message(STATUS "dpkg-shlibdeps not found (install dpkg-dev): the .deb lists Debian 12 deps")
   string(CONCAT CPACK_DEBIAN_PACKAGE_DEPENDS
-      "libopencv-core406, libopencv-imgproc406, libopencv-imgcodecs406, libopencv-ximgproc406, "
+      "libopencv-core406, libopencv-imgproc406, libopencv-imgcodecs406, libopencv-contrib406, "
       "libyaml-cpp0.7, libtbb12, libcurl4, libssl3, libfmt9, libstdc++6, libgcc-s1, libc6")
 endif()
 

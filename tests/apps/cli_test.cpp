@@ -10,12 +10,15 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <random>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -57,13 +60,51 @@ struct TempDir {
   fs::path path;
 };
 
+// The command names `ctxmap --help` lists under its subcommands heading.
+std::vector<std::string> help_commands() {
+  std::istringstream in(run("--help").out);
+  std::vector<std::string> names;
+  bool listing = false;
+  for (std::string line; std::getline(in, line);) {
+    std::string lower = line;
+    std::transform(lower.begin(), lower.end(), lower.begin(), ::tolower);
+    if (lower.rfind("subcommands:", 0) == 0) {
+      listing = true;
+    } else if (listing && line.rfind("  ", 0) == 0 && line.size() > 2 && line[2] != ' ') {
+      std::istringstream words(line);
+      std::string name;
+      words >> name;
+      names.push_back(name);
+    } else if (listing && !line.empty() && line[0] != ' ') {
+      listing = false;
+    }
+  }
+  return names;
+}
+
 TEST(Cli, HelpListsTheCommands) {
   const Result r = run("--help");
   EXPECT_EQ(r.code, 0);
-  for (const char* cmd : {"simulate", "check", "overview", "config"})
-    EXPECT_NE(r.out.find(cmd), std::string::npos) << cmd;
+  const auto names = help_commands();
+  for (const char* cmd : {"simulate", "check", "overview", "slam", "trajectory-eval", "segment",
+                          "cluster", "reason", "vlm-check", "run", "eval", "study", "config"})
+    EXPECT_NE(std::find(names.begin(), names.end(), cmd), names.end()) << cmd << "\n" << r.out;
   EXPECT_EQ(run("simulate --help").code, 0);
   EXPECT_NE(run("no-such-command").code, 0);
+}
+
+// README's CLI table shows every command `ctxmap --help` lists, so a new command cannot go
+// undocumented.
+TEST(Cli, ReadmeShowsEveryCommand) {
+  std::ifstream in(std::string(CTXMAP_SOURCE_DIR) + "/README.md");
+  ASSERT_TRUE(in) << "README.md not found";
+  const std::string readme((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto names = help_commands();
+  ASSERT_GE(names.size(), 10u);
+  for (const auto& name : names)
+    EXPECT_NE(readme.find("ctxmap " + name + " "), std::string::npos)
+        << "README.md lacks a line for `ctxmap " << name << "`";
+  EXPECT_EQ(readme.find("(in progress)"), std::string::npos);
 }
 
 TEST(Cli, MalformedSceneFailsWithFileLineFieldAndLeavesNoOutput) {

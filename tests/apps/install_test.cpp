@@ -105,6 +105,7 @@ robot: {camera: {width: 160, height: 120}}
 route: {waypoints: [{x: 1, y: 3}, {x: 2.5, y: 3}]}
 )";
   FakeVlmServer server;
+  server.expect_schema = true;  // structured output is the default
   for (int k = 0; k < 100; ++k) server.push({200, answer("pallet", "movable")});
   std::ofstream(work / "config.yaml")
       << "perception:\n  segmentation:\n    backend: oracle\n"
