@@ -83,7 +83,8 @@ void semantic(const fs::path& dir) {
   const cv::Mat mov = viz::render_movability_map(hall(), pts, o);
   viz::write_png(dir / "semantic.png", sem);
   viz::write_png(dir / "movability.png", mov);
-  viz::write_png(dir / "side_by_side.png", viz::side_by_side(sem, mov, "prediction", "truth"));
+  viz::write_png(dir / "side_by_side.png",
+                 viz::side_by_side(sem, mov, "by class", "by movability"));
   std::cout << "figures: semantic.png, movability.png, side_by_side.png -> " << dir << "\n";
 }
 
