@@ -346,24 +346,26 @@ void visit_fields(V& v, Bounded& c) {
   v.section("inner", c.inner, "nested");
 }
 
-TEST(ConfigFields, BoundsNameFileLineAndKey) {
+// Reads `text` into a fresh struct (a failed read leaves the fields read so far behind).
+Error bounded_error(const std::string& text) {
   Bounded b;
-  const Error zero =
-      expect_error([&] { read_yaml(YAML::Load("workers: 2\nresolution: 0\n"), b, "b.yaml"); });
+  return expect_error([&] { read_yaml(YAML::Load(text), b, "b.yaml"); });
+}
+
+TEST(ConfigFields, BoundsNameFileLineAndKey) {
+  const Error zero = bounded_error("workers: 2\nresolution: 0\n");
   EXPECT_EQ(zero.location().file, "b.yaml");
   EXPECT_EQ(zero.location().line, 2);
   EXPECT_EQ(zero.location().field, "resolution");
   EXPECT_EQ(zero.message(), "must be > 0 (got 0)");
-  const Error neg = expect_error([&] { read_yaml(YAML::Load("workers: -3\n"), b, "b.yaml"); });
-  EXPECT_EQ(neg.message(), "must be >= 1 (got -3)");
-  const Error out = expect_error([&] { read_yaml(YAML::Load("jitter: 1.5\n"), b, "b.yaml"); });
-  EXPECT_EQ(out.message(), "must be in [0, 1] (got 1.5)");
-  const Error rule =
-      expect_error([&] { read_yaml(YAML::Load("\nurl: file:///etc/passwd\n"), b, "b.yaml"); });
+  EXPECT_EQ(bounded_error("workers: -3\n").message(), "must be >= 1 (got -3)");
+  EXPECT_EQ(bounded_error("jitter: 1.5\n").message(), "must be in [0, 1] (got 1.5)");
+  const Error rule = bounded_error("\nurl: file:///etc/passwd\n");
   EXPECT_EQ(rule.location().line, 2);
   EXPECT_EQ(rule.location().field, "url");
   EXPECT_EQ(rule.message(), "must start with http://");
   // Values inside the bounds land.
+  Bounded b;
   read_yaml(YAML::Load("workers: 1\njitter: 1\nresolution: 0.1\n"), b, "b.yaml");
   EXPECT_EQ(b.workers, 1);
   EXPECT_DOUBLE_EQ(b.jitter, 1.0);
@@ -386,9 +388,7 @@ TEST(ConfigFields, ValidateGivesTheReadersMessageWithoutTheFile) {
 }
 
 TEST(ConfigFields, DuplicateKeyIsAnError) {
-  Bounded b;
-  const Error e = expect_error(
-      [&] { read_yaml(YAML::Load("workers: 2\njitter: 0.1\nworkers: 3\n"), b, "d.yaml"); });
+  const Error e = bounded_error("workers: 2\njitter: 0.1\nworkers: 3\n");
   EXPECT_EQ(e.location().line, 3);
   EXPECT_EQ(e.location().field, "workers");
   EXPECT_EQ(e.message(), "duplicate key");

@@ -198,44 +198,5 @@ TEST(Composite, ConfigDefaultsAreDocumentedAndReadBack) {
   EXPECT_EQ(c.jpeg_quality, 85);
 }
 
-// Writes docs/images/composite_example.jpg from the demo hall (forklift, oracle mask) when
-// CTXMAP_WRITE_COMPOSITE_EXAMPLE names the output file; skipped otherwise.
-TEST(CompositeExample, WritesTheDocsExample) {
-  const char* out_path = std::getenv("CTXMAP_WRITE_COMPOSITE_EXAMPLE");
-  if (!out_path) GTEST_SKIP() << "set CTXMAP_WRITE_COMPOSITE_EXAMPLE=FILE to write the example";
-  const int instance = std::getenv("CTXMAP_COMPOSITE_INSTANCE")
-                           ? std::atoi(std::getenv("CTXMAP_COMPOSITE_INSTANCE"))
-                           : 16;  // the forklift
-  const io::Recording rec = io::Recording::open(testing::demo_recording());
-  // The largest mask of the instance that does not touch the image border: the whole object is
-  // in view, and large enough for a readable close-up.
-  std::size_t best_row = 0;
-  int best_area = 0;
-  for (std::size_t row = 0; row < rec.frames().size(); ++row) {
-    if (rec.frames()[row].image.empty()) continue;
-    const cv::Mat gt = rec.load_gt_mask(row);
-    if (gt.empty()) continue;
-    const cv::Mat mask = gt == instance;
-    const int area = cv::countNonZero(mask);
-    if (area == 0) continue;
-    const cv::Rect box = cv::boundingRect(mask);
-    if (box.x <= 2 || box.y <= 2 || box.br().x >= gt.cols - 2 || box.br().y >= gt.rows - 2)
-      continue;
-    if (area > best_area) {
-      best_area = area;
-      best_row = row;
-    }
-  }
-  ASSERT_GT(best_area, 0) << "instance " << instance << " never fully in view";
-  const cv::Mat image = rec.load_image(best_row);
-  const cv::Mat mask = rec.load_gt_mask(best_row) == instance;
-  const cv::Mat composite = render_composite(image, mask, cv::boundingRect(mask), {});
-  const std::string jpeg = encode_jpeg(composite, CompositeConfig{}.jpeg_quality);
-  std::ofstream(out_path, std::ios::binary) << jpeg;
-  std::cout << "frame index " << rec.frames()[best_row].index << ", mask area " << best_area
-            << " px, composite " << composite.cols << "x" << composite.rows << ", " << jpeg.size()
-            << " bytes -> " << out_path << "\n";
-}
-
 }  // namespace
 }  // namespace ctxmap::reasoning

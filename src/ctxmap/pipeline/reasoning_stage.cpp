@@ -12,6 +12,7 @@
 #include "ctxmap/core/error.hpp"
 #include "ctxmap/core/progress.hpp"
 #include "ctxmap/core/worker_pool.hpp"
+#include "ctxmap/core/resources.hpp"
 #include "ctxmap/io/atomic_write.hpp"
 #include "ctxmap/pipeline/perception_stage.hpp"
 #include "ctxmap/reasoning/answer_parser.hpp"
@@ -266,7 +267,7 @@ void prepare(StageContext& ctx) {
 }  // namespace
 
 fs::path prompts_dir_of(const ReasoningConfig& config) {
-  return config.prompts_dir.empty() ? fs::path(CTXMAP_PROMPTS_DIR) : fs::path(config.prompts_dir);
+  return config.prompts_dir.empty() ? core::resource_dir("prompts") : fs::path(config.prompts_dir);
 }
 
 std::vector<fs::path> reason_stage_resources(const ReasoningConfig& config) {

@@ -116,7 +116,8 @@ Stage reason_stage(const RunContext& c) {
   // The oracle answers from the ground truth's objects.
   s.inputs.recording_files = recording_inputs(
       c, {.images = true, .ground_truth = c.config.reasoning.backend.backend == "oracle"});
-  s.inputs.resources = reason_stage_resources(c.config.reasoning);
+  for (const auto& f : reason_stage_resources(c.config.reasoning))
+    s.inputs.resources.push_back(fs::absolute(f));
   s.run = [&c] {
     const auto r = run_reason_stage(c.rec, c.config.reasoning, c.out);
     StageOutcome o{{{"objects", r.objects},
