@@ -4,6 +4,7 @@
 // the ones after it, and nothing before it, whether the recording is named by a relative or an
 // absolute path.
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -22,6 +23,7 @@
 #include "ctxmap/pipeline/reasoning_stage.hpp"
 #include "ctxmap/pipeline/run.hpp"
 #include "demo_recording.hpp"
+#include "fake_vlm_server.hpp"
 #include "temp_dir.hpp"
 
 namespace ctxmap::pipeline {
@@ -172,6 +174,52 @@ TEST_F(StageContract, ChangedRecordingIsNoticedByRelativeAndAbsolutePath) {
   ASSERT_TRUE(cv::imwrite(image.string(), pixels));
   EXPECT_EQ(run(), from("segment"));
   EXPECT_TRUE(run().empty());
+}
+
+// `ctxmap run` as a user meets it: the VLM endpoint is down, so the run writes its map with the
+// objects unknown but exits non-zero, and its reason stage gets no manifest; the same command
+// with the endpoint back sends the failed objects' requests and exits 0.
+TEST(RunCli, EndpointDownThenUpRetriesTheFailedObjectsAndExitsZero) {
+  ctxmap::testing::TempDir tmp;
+  const fs::path rec = ctxmap::testing::demo_recording();
+  int port = 0;
+  {
+    reasoning::testing::FakeVlmServer probe;  // gone at the end of the block: refused
+    port = probe.port();
+  }
+  std::ofstream(tmp / "vlm.yaml") << "reasoning:\n  backend:\n    backend: openai\n"
+                                  << "    model: gpt-test\n    base_url: http://127.0.0.1:" << port
+                                  << "/v1\n    timeout_s: 2\n  retry:\n"
+                                  << "    initial_backoff_s: 0.05\n    max_backoff_s: 0.1\n";
+  const std::string cmd = std::string(CTXMAP_BINARY) + " run --recording " + rec.string() +
+                          " --out " + (tmp / "run").string() + " --config " +
+                          (tmp / "vlm.yaml").string() + " > " + (tmp / "log").string() + " 2>&1";
+  const int down = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(down));
+  EXPECT_NE(WEXITSTATUS(down), 0);
+  const std::string log = io::read_file(tmp / "log");
+  EXPECT_NE(log.find("stage reason is incomplete"), std::string::npos) << log;
+  EXPECT_NE(log.find("could not connect"), std::string::npos) << log;
+  EXPECT_TRUE(fs::exists(tmp / "run" / "semantic_map.csv"));
+  EXPECT_FALSE(fs::exists(tmp / "run" / "stages" / "reason.json"));
+  const json first = json::parse(io::read_file(tmp / "run" / "reasoning_summary.json"));
+  const int objects = first.at("objects").get<int>();
+  ASSERT_GT(objects, 0);
+  EXPECT_EQ(first.at("failed").get<int>(), objects);
+
+  reasoning::testing::FakeVlmServer server(port);
+  for (int k = 0; k < objects; ++k)
+    server.push({.body = R"({"object_class": "pallet", "movability": "movable",)"
+                         R"( "short_explanation": "seen"})"});
+  const int up = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(up));
+  EXPECT_EQ(WEXITSTATUS(up), 0) << io::read_file(tmp / "log");
+  EXPECT_EQ(server.request_count(), objects);
+  EXPECT_TRUE(fs::exists(tmp / "run" / "stages" / "reason.json"));
+  const std::string rerun = io::read_file(tmp / "log");
+  EXPECT_NE(rerun.find("slam     unchanged, skipped"), std::string::npos) << rerun;
+  const json second = json::parse(io::read_file(tmp / "run" / "reasoning_summary.json"));
+  EXPECT_EQ(second.at("answered").get<int>(), objects);
 }
 
 }  // namespace
