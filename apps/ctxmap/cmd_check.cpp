@@ -3,16 +3,25 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "ctxmap/core/progress.hpp"
 #include "ctxmap/io/recording.hpp"
+#include "ctxmap/io/recording_check.hpp"
 
 namespace ctxmap::app {
 
 void register_check(CLI::App& app) {
   auto dir = std::make_shared<std::string>();
-  auto* cmd = app.add_subcommand("check", "Validate a recording and print what it holds");
+  auto* cmd = app.add_subcommand("check",
+                                 "Validate a recording (every table, and every scan, image and "
+                                 "mask read and decoded) and print what it holds");
   cmd->add_option("--recording", *dir, "recording directory")->required();
   cmd->callback([dir] {
     const io::Recording rec = io::Recording::open(*dir);
+    // What the stages will read, read now: a recording that passes check does not fail later.
+    core::Progress progress("check", rec.frames().size(), "frames");
+    const io::RecordingCheckSummary data =
+        io::verify_recording_data(rec, [&](std::size_t, std::size_t) { progress.tick(); });
+    progress.finish();
     const auto& frames = rec.frames();
     int images = 0;
     for (const auto& f : frames) images += !f.image.empty();
@@ -34,6 +43,8 @@ void register_check(CLI::App& app) {
                                gt->has_beams ? "yes" : "no");
     else
       std::cout << "  ground truth: none\n";
+    std::cout << fmt::format("  read: {} scans, {} images, {} masks, {} beam-id files\n",
+                             data.scans, data.images, data.masks, data.beam_files);
   });
 }
 

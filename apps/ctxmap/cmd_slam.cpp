@@ -8,6 +8,7 @@
 #include "ctxmap/core/error.hpp"
 #include "ctxmap/io/carmen.hpp"
 #include "ctxmap/io/recording.hpp"
+#include "ctxmap/io/true_trajectory.hpp"
 #include "ctxmap/pipeline/config.hpp"
 #include "ctxmap/pipeline/slam_stage.hpp"
 #include "ctxmap/slam/input.hpp"
@@ -58,13 +59,8 @@ void register_slam(CLI::App& app) {
     } else {
       const io::Recording rec = io::Recording::open(args->recording);
       frames = slam::frames_from_recording(rec);
-      if (rec.ground_truth() && !rec.ground_truth()->poses.empty()) {
-        core::Trajectory gt;
-        for (std::size_t i = 0; i < rec.frames().size(); ++i)
-          gt.push_back(
-              {rec.frames()[i].index, rec.frames()[i].stamp_ns, rec.ground_truth()->poses[i]});
-        options.ground_truth = gt;
-      }
+      if (core::Trajectory gt = io::true_trajectory(rec); !gt.empty())
+        options.ground_truth = std::move(gt);
     }
     if (args->oracle) {
       if (!options.ground_truth)

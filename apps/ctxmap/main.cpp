@@ -1,9 +1,14 @@
+#include <csignal>
 #include <iostream>
 
 #include "commands.hpp"
 #include "ctxmap/core/error.hpp"
 
 int main(int argc, char** argv) {
+  // Past a file-size limit (ulimit -f) the kernel kills the process with SIGXFSZ, mid-write and
+  // without a word. Ignored, the write fails with EFBIG instead, and the writer reports it in one
+  // line and removes its temporary file.
+  std::signal(SIGXFSZ, SIG_IGN);
   CLI::App app{
       "ctxmap: contextual semantic maps (class, instance, movability per map point) from laser,\n"
       "camera and odometry recordings of intralogistics robots."};

@@ -91,6 +91,9 @@ void write_file_atomic(const fs::path& path, std::string_view bytes) {
 }
 
 std::string read_file(const fs::path& path) {
+  // An ifstream opens a directory and reads nothing: say what is wrong instead of "empty".
+  std::error_code ec;
+  if (fs::is_directory(path, ec)) fail(path, "is a directory, expected a file");
   std::ifstream in(path, std::ios::binary);
   if (!in) fail(path, "cannot open file");
   std::ostringstream ss;

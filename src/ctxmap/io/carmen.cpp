@@ -18,8 +18,6 @@ namespace ctxmap::io {
 
 namespace {
 
-// Keeps a corrupted (possibly binary) token from flooding the terminal.
-
 // The fields of one laser record, consumed front to back, so every error can name the field by
 // its role in the record ("FLASER.range[42]") rather than by a column number nobody counts.
 class Fields {
@@ -177,45 +175,68 @@ CarmenLaserRecord parse_robotlaser1(const Fields& f, int line) {
 
 }  // namespace
 
+namespace {
+
+// CARMEN message names are upper-case identifiers (FLASER, ODOM, PARAM, RAWLASER1, ...); a line
+// that starts otherwise is not a record of any type (binary garbage, a broken line break).
+bool is_record_type(std::string_view t) {
+  if (t.empty() || !std::isupper(static_cast<unsigned char>(t[0]))) return false;
+  return std::all_of(t.begin(), t.end(), [](char c) {
+    return std::isupper(static_cast<unsigned char>(c)) ||
+           std::isdigit(static_cast<unsigned char>(c)) || c == '_';
+  });
+}
+
+// Kept, not rejected: real logs (Intel has 4) contain hiccups of the logging clock, and the scan
+// itself is fine. The warnings let a consumer decide to sort or drop.
+void warn_gaps(const CarmenLaserRecord& prev, const CarmenLaserRecord& r, const std::string& name,
+               const CarmenReadOptions& options, std::vector<std::string>& warnings) {
+  const double dt = r.stamp_s - prev.stamp_s;
+  const std::string where = fmt::format("{}:{}: ", name, r.line);
+  if (dt < 0.0) warnings.push_back(where + fmt::format("timestamp goes back by {:.6g} s", -dt));
+  if (dt > options.max_gap_s)
+    warnings.push_back(
+        where +
+        fmt::format("gap of {:.6g} s since the previous laser record (line {})", dt, prev.line));
+  const double moved = std::hypot(r.odom.x - prev.odom.x, r.odom.y - prev.odom.y);
+  if (moved > options.max_gap_m)
+    warnings.push_back(where + fmt::format("odometry moved {:.6g} m since the previous laser "
+                                           "record (line {})",
+                                           moved, prev.line));
+}
+
+}  // namespace
+
 CarmenLog parse_carmen(const std::string& text, const std::string& name,
                        const CarmenReadOptions& options) {
   CarmenLog log;
-  std::size_t start = 0;
-  int line_no = 0;
-  while (start < text.size()) {
-    std::size_t end = text.find('\n', start);
-    if (end == std::string::npos) end = text.size();
-    std::string_view line(text.data() + start, end - start);
-    start = end + 1;
-    ++line_no;
-    auto tokens = split_whitespace(line);
-    if (tokens.empty() || tokens[0].starts_with('#')) continue;
+  int garbage = 0, first_garbage = 0;
+  for_each_token_line(text, [&](int line_no, const std::vector<std::string_view>& tokens) {
     const std::string_view type = tokens[0];
-    if (type != "FLASER" && type != "ROBOTLASER1") continue;  // ODOM, PARAM, RAWLASER, ...
-    Fields fields(std::move(tokens), type, name, line_no);
+    if (!is_record_type(type)) {
+      if (garbage++ == 0) first_garbage = line_no;
+      return;
+    }
+    if (type != "FLASER" && type != "ROBOTLASER1") return;  // ODOM, PARAM, RAWLASER, ...
+    const Fields fields(tokens, type, name, line_no);
     CarmenLaserRecord r = type == "FLASER" ? parse_flaser(fields, options, line_no)
                                            : parse_robotlaser1(fields, line_no);
-    if (!log.lasers.empty()) {
-      // Kept, not rejected: real logs (Intel has 4) contain such hiccups of the logging clock, and
-      // the scan itself is fine. The warning lets a consumer decide to sort or drop.
-      const CarmenLaserRecord& prev = log.lasers.back();
-      const double dt = r.stamp_s - prev.stamp_s;
-      const std::string where = fmt::format("{}:{}: ", name, line_no);
-      if (dt < 0.0)
-        log.warnings.push_back(where + fmt::format("timestamp goes back by {:.6g} s", -dt));
-      if (dt > options.max_gap_s)
-        log.warnings.push_back(where +
-                               fmt::format("gap of {:.6g} s since the previous laser record "
-                                           "(line {})",
-                                           dt, prev.line));
-      const double moved = std::hypot(r.odom.x - prev.odom.x, r.odom.y - prev.odom.y);
-      if (moved > options.max_gap_m)
-        log.warnings.push_back(where + fmt::format("odometry moved {:.6g} m since the previous "
-                                                   "laser record (line {})",
-                                                   moved, prev.line));
-    }
+    if (!log.lasers.empty()) warn_gaps(log.lasers.back(), r, name, options, log.warnings);
     log.lasers.push_back(std::move(r));
-  }
+  });
+  const std::string skipped =
+      garbage == 0
+          ? ""
+          : fmt::format("{} line{} that {} not a CARMEN record (the first at line {})", garbage,
+                        garbage == 1 ? "" : "s", garbage == 1 ? "is" : "are", first_garbage);
+  if (log.lasers.empty())
+    throw core::Error("no laser records (FLASER or ROBOTLASER1) in the file" +
+                          (skipped.empty() ? std::string() : "; skipped " + skipped),
+                      {name, 0, ""});
+  // First, so a consumer that shows only the first few warnings still shows this one.
+  if (garbage > 0)
+    log.warnings.insert(log.warnings.begin(),
+                        fmt::format("{}:{}: skipped {}", name, first_garbage, skipped));
   return log;
 }
 

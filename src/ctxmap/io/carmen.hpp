@@ -43,7 +43,10 @@ struct CarmenReadOptions {
   double max_gap_m = 1.0;
 };
 
-// Throws core::Error naming file, line and field on a malformed laser record.
+// Throws core::Error naming file, line and field on a malformed laser record, and naming the file
+// when it holds no laser record at all. '#' starts a comment; lines of other record types are
+// skipped; lines that are no record at all (not starting with an upper-case type name) are skipped
+// with one warning that counts them, first in `warnings`.
 CarmenLog read_carmen(const std::filesystem::path& path, const CarmenReadOptions& options = {});
 CarmenLog parse_carmen(const std::string& text, const std::string& name,
                        const CarmenReadOptions& options = {});

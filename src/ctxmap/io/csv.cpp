@@ -163,6 +163,10 @@ std::string format_float(float value) {
 }
 
 CsvReader::CsvReader(const std::filesystem::path& path) : file_(path.string()) {
+  // An ifstream opens a directory and reads nothing, which would read as an empty table.
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw core::Error("is a directory, expected a CSV file", {file_, 0, ""});
   std::ifstream in(path, std::ios::binary);
   if (!in) throw core::Error("cannot open file", {file_, 0, ""});
   std::string text;

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <mutex>
 #include <opencv2/imgcodecs.hpp>
@@ -11,8 +12,10 @@
 #include "ctxmap/core/error.hpp"
 #include "ctxmap/io/atomic_write.hpp"
 #include "ctxmap/io/csv.hpp"
+#include "ctxmap/io/image_file.hpp"
 #include "ctxmap/io/image_header.hpp"
 #include "ctxmap/io/recording_layout.hpp"
+#include "ctxmap/io/recording_limits.hpp"
 #include "ctxmap/io/recording_yaml.hpp"
 #include "ctxmap/io/scan_file.hpp"
 
@@ -41,6 +44,20 @@ void check_reference(const CsvReader& csv, std::size_t column, const fs::path& d
     csv.fail(column, "referenced file not found: " + (dir / p).string());
 }
 
+// A pose coordinate: finite (CsvReader) and within kMaxMagnitude.
+double coordinate(const CsvReader& csv, std::size_t column) {
+  const double v = csv.get_double(column);
+  if (std::abs(v) > kMaxMagnitude)
+    csv.fail(column, fmt::format("{} is beyond the plausible magnitude {:g} (kMaxMagnitude, see "
+                                 "docs/recording-format.md)",
+                                 csv.cell(column), kMaxMagnitude));
+  return v;
+}
+
+core::Pose2 pose_columns(const CsvReader& csv, std::size_t first) {
+  return {coordinate(csv, first), coordinate(csv, first + 1), coordinate(csv, first + 2)};
+}
+
 std::vector<FrameRecord> read_frames(const fs::path& dir, const RecordingInfo& info) {
   const auto& cal = info.calibration;
   CsvReader csv(dir / layout::kFramesCsv);
@@ -54,7 +71,7 @@ std::vector<FrameRecord> read_frames(const fs::path& dir, const RecordingInfo& i
                               frames.size()));
     // Stamps may go backwards in real data (clock jumps); they are kept as given.
     f.stamp_ns = csv.get_int64(1);
-    f.odom = {csv.get_double(2), csv.get_double(3), csv.get_double(4)};
+    f.odom = pose_columns(csv, 2);
     f.image = csv.cell(5);
     if (!f.image.empty()) {
       check_reference(csv, 5, dir, f.image);
@@ -104,7 +121,7 @@ std::vector<core::Pose2> read_gt_poses(const fs::path& file,
       csv.fail(0, fmt::format("expected index {} (one row per frame, in order)", i));
     if (csv.get_int64(1) != frames[i].stamp_ns)
       csv.fail(1, fmt::format("differs from frames.csv ({}) for frame {}", frames[i].stamp_ns, i));
-    poses.push_back({csv.get_double(2), csv.get_double(3), csv.get_double(4)});
+    poses.push_back(pose_columns(csv, 2));
   }
   if (poses.size() != frames.size())
     throw core::Error(fmt::format("has {} poses but frames.csv has {} frames (one pose per frame)",
@@ -244,18 +261,14 @@ cv::Mat Recording::load_image(std::size_t frame) const {
   check_frame(*this, frame);
   const FrameRecord& f = frames_[frame];
   if (f.image.empty()) return {};
-  const fs::path p = dir_ / f.image;
-  cv::Mat img = cv::imread(p.string(), cv::IMREAD_COLOR);
-  if (img.empty()) throw core::Error("cannot decode image", {p.string(), 0, ""});
-  return img;
+  return read_image_file(dir_ / f.image, cv::IMREAD_COLOR);
 }
 
 cv::Mat Recording::load_gt_mask(std::size_t frame) const {
   check_frame(*this, frame);
   if (!gt_ || !gt_->has_masks || frames_[frame].image.empty()) return {};
   const fs::path p = dir_ / layout::mask_path(frames_[frame].index);
-  cv::Mat mask = cv::imread(p.string(), cv::IMREAD_UNCHANGED);
-  if (mask.empty()) throw core::Error("cannot decode mask", {p.string(), 0, ""});
+  cv::Mat mask = read_image_file(p, cv::IMREAD_UNCHANGED);
   if (mask.type() != CV_16UC1)
     throw core::Error("a mask must be a 16-bit single-channel PNG", {p.string(), 0, ""});
   return mask;

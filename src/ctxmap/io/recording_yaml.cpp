@@ -5,8 +5,10 @@
 #include <algorithm>
 #include <array>
 #include <cctype>
+#include <cmath>
 #include <map>
 #include <set>
+#include <utility>
 
 #include "ctxmap/core/config_fields.hpp"
 #include "ctxmap/io/csv.hpp"
@@ -282,6 +284,57 @@ bool is_valid_laser_name(const std::string& name) {
   return true;
 }
 
+namespace {
+
+// Every calibration number within kMaxMagnitude: the reader already rejects NaN and inf, and a
+// 1e300 would pass every sign check and overflow the stages' arithmetic.
+void check_magnitudes(const core::Calibration& cal, const FieldFailure& fail) {
+  auto bounded = [&](const std::string& field, double v) {
+    if (!(std::abs(v) <= kMaxMagnitude))
+      fail(field, fmt::format("{} is beyond the plausible magnitude {:g} (kMaxMagnitude, see "
+                              "docs/recording-format.md)",
+                              format_double(v), kMaxMagnitude));
+  };
+  auto pose = [&](const std::string& p, const core::XyzRpy& e) {
+    bounded(p + ".x", e.x);
+    bounded(p + ".y", e.y);
+    bounded(p + ".z", e.z);
+    bounded(p + ".roll", e.roll);
+    bounded(p + ".pitch", e.pitch);
+    bounded(p + ".yaw", e.yaw);
+  };
+  const auto& cam = cal.camera;
+  const std::string c = "calibration.camera";
+  bounded(c + ".fx", cam.fx);
+  bounded(c + ".fy", cam.fy);
+  bounded(c + ".cx", cam.cx);
+  bounded(c + ".cy", cam.cy);
+  const auto& d = cam.distortion;
+  for (const auto& [key, v] : {std::pair{"k1", d.k1}, std::pair{"k2", d.k2}, std::pair{"p1", d.p1},
+                               std::pair{"p2", d.p2}, std::pair{"k3", d.k3}})
+    bounded(c + ".distortion." + key, v);
+  pose(c + ".base_to_camera", cal.base_to_camera);
+  for (std::size_t i = 0; i < cal.lasers.size(); ++i) {
+    const auto& l = cal.lasers[i];
+    const std::string p = fmt::format("calibration.lasers[{}]", i);
+    pose(p + ".base_to_laser", l.extrinsics);
+    bounded(p + ".range_min", l.range_min);
+    bounded(p + ".range_max", l.range_max);
+    // One turn either way covers every scanner; beyond it the beam count would overflow.
+    for (const auto& [key, v] :
+         {std::pair{"angle_min", l.angle_min}, std::pair{"angle_max", l.angle_max},
+          std::pair{"angle_increment", l.angle_increment}})
+      if (!(std::abs(v) <= kMaxScanAngle))
+        fail(p + "." + key,
+             fmt::format("{} is not within one turn (|angle| <= 2 pi)", format_double(v)));
+    if (l.angle_increment > 0 && (l.angle_max - l.angle_min) / l.angle_increment > kMaxBeams)
+      fail(p + ".angle_increment",
+           fmt::format("gives more than {} beams (is it in radians?)", kMaxBeams));
+  }
+}
+
+}  // namespace
+
 void validate_recording_info(const RecordingInfo& info, const FieldFailure& fail) {
   if (info.scan_format != "binary" && info.scan_format != "csv")
     fail("storage.scans", "'" + info.scan_format + "' is not one of: binary, csv");
@@ -297,6 +350,10 @@ void validate_recording_info(const RecordingInfo& info, const FieldFailure& fail
   if (cam.height <= 0) fail("calibration.camera.height", "must be > 0");
   if (!(cam.fx > 0)) fail("calibration.camera.fx", "must be > 0");
   if (!(cam.fy > 0)) fail("calibration.camera.fy", "must be > 0");
+  // JPEG's limit, far above any robot camera.
+  if (cam.width > kMaxImageSide) fail("calibration.camera.width", "must be at most 65535");
+  if (cam.height > kMaxImageSide) fail("calibration.camera.height", "must be at most 65535");
+  check_magnitudes(cal, fail);
   std::set<std::string> names;
   for (std::size_t i = 0; i < cal.lasers.size(); ++i) {
     const auto& l = cal.lasers[i];
@@ -323,6 +380,12 @@ void validate_objects(const std::vector<GtObject>& objects, const FieldFailure& 
     if (!ids.insert(o.id).second) fail(p + ".id", fmt::format("duplicate object id {}", o.id));
     for (int k = 0; k < 3; ++k)
       if (!(o.box_size[k] >= 0)) fail(p + ".box.size", "sizes must be >= 0");
+    for (const auto& [key, v] : {std::pair{".pose.x", o.pose.x}, std::pair{".pose.y", o.pose.y},
+                                 std::pair{".box.center", o.box_center.cwiseAbs().maxCoeff()},
+                                 std::pair{".box.size", o.box_size.maxCoeff()}})
+      if (!(std::abs(v) <= kMaxMagnitude))
+        fail(p + key, fmt::format("{} is beyond the plausible magnitude {:g} (kMaxMagnitude)",
+                                  format_double(v), kMaxMagnitude));
   }
   for (std::size_t i = 0; i < objects.size(); ++i) {
     const auto& o = objects[i];

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "ctxmap/io/recording.hpp"
+#include "ctxmap/io/recording_limits.hpp"
 
 namespace ctxmap::io {
 
@@ -19,9 +20,11 @@ using FieldFailure = std::function<void(const std::string& field, const std::str
 
 // The checks Recording::open and RecordingWriter both apply: sizes and focal lengths positive,
 // every laser has beams, range_max > range_min >= 0, laser names unique and usable as directory
-// names, known storage formats, jpeg_quality 1..100.
+// names, known storage formats, jpeg_quality 1..100, every number within kMaxMagnitude, angles
+// within one turn, at most kMaxBeams beams, images at most kMaxImageSide wide and high.
 void validate_recording_info(const RecordingInfo& info, const FieldFailure& fail);
-// Ids in 1..65535 and unique, carriers refer to another listed object, box sizes >= 0.
+// Ids in 1..65535 and unique, carriers refer to another listed object, box sizes >= 0, poses and
+// boxes within kMaxMagnitude.
 void validate_objects(const std::vector<GtObject>& objects, const FieldFailure& fail);
 
 // A laser name becomes a directory (scans/<name>/) and a CSV column (scan_<name>), so only

@@ -41,6 +41,9 @@ struct SlamStageSummary {
   double map_wall_s = 0.0;
 };
 
+// Validates options.slam and options.grid (core::validate, sections "slam" and "map"), computes
+// poses, grid, point map and figure, and only then writes the outputs, each atomically; when a
+// write fails, all of them are removed, so a failed run leaves none of its outputs behind.
 SlamStageSummary run_slam_stage(const std::vector<slam::LaserFrame>& frames,
                                 const SlamStageOptions& options, const std::filesystem::path& out);
 

@@ -51,6 +51,7 @@ std::vector<io::GtObject> ground_truth_objects(const World& world) {
 
 SimulateSummary simulate(const Scene& scene, const SimulateOptions& options) {
   const auto wall_start = std::chrono::steady_clock::now();
+  core::validate(options.config, "simulate");  // a config built in code fails as a file would
   const std::uint64_t seed = options.seed.value_or(scene.seed);
   const RobotSpec& robot = scene.robot;
   const World world(scene);

@@ -4,6 +4,8 @@
 
 #include <string>
 
+#include "ctxmap/core/config_fields.hpp"
+
 namespace ctxmap::sim {
 
 struct RecorderConfig {
@@ -16,9 +18,11 @@ struct RecorderConfig {
 template <class V>
 void visit_fields(V& v, RecorderConfig& c) {
   v.choice("image_format", c.image_format, {"jpg", "png"}, "how RGB images are stored");
-  v.field("jpeg_quality", c.jpeg_quality, "JPEG quality 1..100 when image_format is jpg");
+  v.field("jpeg_quality", c.jpeg_quality, "JPEG quality when image_format is jpg",
+          core::in_range(1, 100));
   v.choice("scan_format", c.scan_format, {"binary", "csv"}, "how laser scans are stored");
-  v.field("threads", c.threads, "worker threads for rendering; 0 = all hardware threads");
+  v.field("threads", c.threads, "worker threads for rendering; 0 = all hardware threads",
+          core::at_least(0));
 }
 
 }  // namespace ctxmap::sim

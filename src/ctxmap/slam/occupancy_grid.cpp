@@ -1,5 +1,7 @@
 #include "ctxmap/slam/occupancy_grid.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -11,10 +13,6 @@ namespace ctxmap::slam {
 namespace {
 
 using core::Vec2;
-
-void require(bool ok, const std::string& field, const std::string& message) {
-  if (!ok) throw core::Error(message, {"", 0, field});
-}
 
 // Clips the segment a-b (cell coordinates) to [0, w) x [0, h) (Liang-Barsky). Returns false when
 // nothing is left; end_clipped tells whether b moved.
@@ -94,16 +92,7 @@ struct FrameTransform {
 }  // namespace
 
 void validate(const OccupancyGridConfig& c) {
-  require(c.resolution > 0.0 && std::isfinite(c.resolution), "resolution", "must be positive");
-  require(c.log_odds_hit > 0.0, "log_odds_hit", "must be positive");
-  require(c.log_odds_miss < 0.0, "log_odds_miss", "must be negative");
-  require(c.log_odds_min < 0.0, "log_odds_min", "must be negative");
-  require(c.log_odds_max > 0.0, "log_odds_max", "must be positive");
-  require(c.max_range > 0.0 && std::isfinite(c.max_range), "max_range", "must be positive");
-  require(c.margin >= 0.0 && std::isfinite(c.margin), "margin", "must be zero or positive");
-  require(c.free_threshold > 0.0 && c.free_threshold < 1.0, "free_threshold", "must lie in (0, 1)");
-  require(c.occupied_threshold > c.free_threshold && c.occupied_threshold < 1.0,
-          "occupied_threshold", "must lie in (free_threshold, 1)");
+  core::validate(c);
 }
 
 OccupancyGrid::OccupancyGrid(double origin_x, double origin_y, double resolution, int width,
@@ -202,10 +191,12 @@ OccupancyGrid build_occupancy_grid(const std::vector<LaserFrame>& frames,
   const double oy = std::floor((lo.y() - margin) / res) * res;
   const double wx = std::ceil((hi.x() + margin - ox) / res);
   const double wy = std::ceil((hi.y() + margin - oy) / res);
-  if (wx * wy > 4e8)
-    throw core::Error("occupancy grid: the data spans " + std::to_string(wx * res) + " x " +
-                      std::to_string(wy * res) + " m, too large for resolution " +
-                      std::to_string(res) + " m (check the poses)");
+  // Negated so that NaN (from a NaN pose) fails too; %g keeps a 1e300 from printing 301 digits.
+  if (!(wx * wy <= 4e8))
+    throw core::Error(
+        fmt::format("occupancy grid: the data spans {:.6g} x {:.6g} m, too large for "
+                    "resolution {} m (check the poses)",
+                    wx * res, wy * res, res));
   OccupancyGrid grid(ox, oy, res, static_cast<int>(wx), static_cast<int>(wy),
                      cfg.occupied_threshold, cfg.free_threshold);
   const int w = grid.width(), h = grid.height();

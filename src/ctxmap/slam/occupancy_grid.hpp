@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "ctxmap/core/config_fields.hpp"
 #include "ctxmap/core/geometry.hpp"
 #include "ctxmap/core/trajectory.hpp"
 #include "ctxmap/slam/laser_frames.hpp"
@@ -33,20 +34,27 @@ struct OccupancyGridConfig {
 
 template <class V>
 void visit_fields(V& v, OccupancyGridConfig& c) {
-  v.field("resolution", c.resolution, "cell size [m]");
-  v.field("log_odds_hit", c.log_odds_hit, "log-odds added to the cell a beam ends in");
-  v.field("log_odds_miss", c.log_odds_miss, "log-odds added to cells a beam passes (negative)");
-  v.field("log_odds_min", c.log_odds_min, "lower clamp of a cell's log-odds");
-  v.field("log_odds_max", c.log_odds_max, "upper clamp of a cell's log-odds");
+  using core::above;
+  using core::at_least;
+  constexpr core::Bounds negative{.hi = 0.0, .hi_open = true};
+  constexpr core::Bounds probability{.lo = 0.0, .hi = 1.0, .lo_open = true, .hi_open = true};
+  v.field("resolution", c.resolution, "cell size [m]", above(0.0));
+  v.field("log_odds_hit", c.log_odds_hit, "log-odds added to the cell a beam ends in", above(0.0));
+  v.field("log_odds_miss", c.log_odds_miss, "log-odds added to cells a beam passes (negative)",
+          negative);
+  v.field("log_odds_min", c.log_odds_min, "lower clamp of a cell's log-odds", negative);
+  v.field("log_odds_max", c.log_odds_max, "upper clamp of a cell's log-odds", above(0.0));
   v.field("max_range", c.max_range,
-          "[m] longer beams and no-return beams add free space only, up to this range");
-  v.field("margin", c.margin, "[m] of unknown cells around the data");
+          "[m] longer beams and no-return beams add free space only, up to this range", above(0.0));
+  v.field("margin", c.margin, "[m] of unknown cells around the data", at_least(0.0));
   v.field("occupied_threshold", c.occupied_threshold,
-          "probability at or above which a cell is occupied");
-  v.field("free_threshold", c.free_threshold, "probability at or below which a cell is free");
+          "probability at or above which a cell is occupied", probability);
+  v.field("free_threshold", c.free_threshold, "probability at or below which a cell is free",
+          probability);
+  v.rule("occupied_threshold", c.occupied_threshold > c.free_threshold, "must be > free_threshold");
 }
 
-// Throws core::Error naming the offending field.
+// core::validate(c): throws core::Error naming the offending field.
 void validate(const OccupancyGridConfig& c);
 
 enum class CellState : std::uint8_t { kUnknown, kFree, kOccupied };

@@ -5,6 +5,8 @@
 #include <cstdint>
 #include <string>
 
+#include "ctxmap/core/config_fields.hpp"
+
 namespace ctxmap::slam {
 
 struct SlamConfig {
@@ -34,29 +36,42 @@ struct SlamConfig {
 
 template <class V>
 void visit_fields(V& v, SlamConfig& c) {
-  v.field("particles", c.particles, "number of particles");
-  v.field("resolution", c.resolution, "fine likelihood-field cell [m]");
-  v.field("coarse_factor", c.coarse_factor, "coarse level cell = resolution * coarse_factor");
-  v.field("sigma", c.sigma, "endpoint spread of the fine likelihood field [m]");
-  v.field("coarse_sigma", c.coarse_sigma,
-          "endpoint spread of the coarse level [m] (capture range)");
-  v.field("max_range", c.max_range, "beams longer than this are not used [m]");
-  v.field("min_range", c.min_range, "beams shorter than this are not used [m]");
-  v.field("linear_update", c.linear_update, "process a scan after this translation [m]");
-  v.field("angular_update", c.angular_update, "... or this rotation [rad]");
-  v.field("match_voxel", c.match_voxel, "one scan point per cell of this size for matching [m]");
-  v.field("map_voxel", c.map_voxel, "one scan point per cell of this size for map insertion [m]");
-  v.field("iterations", c.iterations, "Gauss-Newton iterations per level");
-  v.field("min_score", c.min_score, "mean field value below which a match is rejected");
-  v.field("srr", c.srr, "odometry noise: translation from translation");
-  v.field("srt", c.srt, "odometry noise: rotation from translation [rad/m]");
-  v.field("str", c.str, "odometry noise: translation from rotation [m/rad]");
-  v.field("stt", c.stt, "odometry noise: rotation from rotation");
-  v.field("likelihood_sigma", c.likelihood_sigma, "endpoint distance scale of the likelihood [m]");
-  v.field("likelihood_gain", c.likelihood_gain, "weight smoothing (GMapping obsSigmaGain)");
-  v.field("resample_threshold", c.resample_threshold, "resample when Neff < this * particles");
+  using core::above;
+  using core::at_least;
+  using core::in_range;
+  v.field("particles", c.particles, "number of particles", at_least(1));
+  v.field("resolution", c.resolution, "fine likelihood-field cell [m]", above(0.0));
+  v.field("coarse_factor", c.coarse_factor, "coarse level cell = resolution * coarse_factor",
+          at_least(1));
+  v.field("sigma", c.sigma, "endpoint spread of the fine likelihood field [m]", above(0.0));
+  v.field("coarse_sigma", c.coarse_sigma, "endpoint spread of the coarse level [m] (capture range)",
+          above(0.0));
+  v.field("max_range", c.max_range, "beams longer than this are not used [m]", above(0.0));
+  v.field("min_range", c.min_range, "beams shorter than this are not used [m]", at_least(0.0));
+  v.rule("max_range", c.max_range > c.min_range, "must be > min_range");
+  v.field("linear_update", c.linear_update, "process a scan after this translation [m]",
+          at_least(0.0));
+  v.field("angular_update", c.angular_update, "... or this rotation [rad]", at_least(0.0));
+  v.field("match_voxel", c.match_voxel, "one scan point per cell of this size for matching [m]",
+          above(0.0));
+  v.field("map_voxel", c.map_voxel, "one scan point per cell of this size for map insertion [m]",
+          above(0.0));
+  v.field("iterations", c.iterations, "Gauss-Newton iterations per level", at_least(1));
+  // Field values are normalised to [0, 1].
+  v.field("min_score", c.min_score, "mean field value below which a match is rejected",
+          in_range(0.0, 1.0));
+  v.field("srr", c.srr, "odometry noise: translation from translation", at_least(0.0));
+  v.field("srt", c.srt, "odometry noise: rotation from translation [rad/m]", at_least(0.0));
+  v.field("str", c.str, "odometry noise: translation from rotation [m/rad]", at_least(0.0));
+  v.field("stt", c.stt, "odometry noise: rotation from rotation", at_least(0.0));
+  v.field("likelihood_sigma", c.likelihood_sigma, "endpoint distance scale of the likelihood [m]",
+          above(0.0));
+  v.field("likelihood_gain", c.likelihood_gain, "weight smoothing (GMapping obsSigmaGain)",
+          above(0.0));
+  v.field("resample_threshold", c.resample_threshold, "resample when Neff < this * particles",
+          in_range(0.0, 1.0));
   v.field("seed", c.seed, "random seed of the motion sampling");
-  v.field("threads", c.threads, "worker threads; 0 = all hardware threads");
+  v.field("threads", c.threads, "worker threads; 0 = all hardware threads", at_least(0));
 }
 
 }  // namespace ctxmap::slam
