@@ -199,5 +199,31 @@ TEST(Carmen, MissingFileIsAnError) {
   EXPECT_NE(std::string(e.what()).find("x.log"), std::string::npos);
 }
 
+TEST(Carmen, GarbageLinesAreCountedInOneWarning) {
+  const std::string text = with_prefix(kSmallFlaser) + "\x7f\x01 binary junk\n0.5 0.6 0.7\n" +
+                           "flaser 4 1 2 3 4\n" + kSmallFlaser + "\n";
+  const CarmenLog log = parse_carmen(text, "junk.log");
+  EXPECT_EQ(log.lasers.size(), 2u);
+  ASSERT_FALSE(log.warnings.empty());
+  EXPECT_EQ(log.warnings[0],
+            "junk.log:6: skipped 3 lines that are not a CARMEN record (the first at line 6)");
+  EXPECT_EQ(std::count_if(log.warnings.begin(), log.warnings.end(),
+                          [](const std::string& w) { return w.find("skipped") != w.npos; }),
+            1);
+}
+
+TEST(Carmen, ALogWithoutLaserRecordsNamesTheFile) {
+  test::TempDir tmp;
+  test::spit(tmp / "empty.log", "");
+  core::Error e = expect_error([&] { read_carmen(tmp / "empty.log"); });
+  EXPECT_EQ(e.location().file, (tmp / "empty.log").string());
+  EXPECT_NE(std::string(e.what()).find("no laser records"), std::string::npos) << e.what();
+  e = expect_error([&] { parse_carmen(std::string(kPrefix) + "garbage\n", "odom-only.log"); });
+  EXPECT_EQ(e.location().file, "odom-only.log");
+  EXPECT_NE(std::string(e.what()).find("skipped 1 line that is not a CARMEN record"),
+            std::string::npos)
+      << e.what();
+}
+
 }  // namespace
 }  // namespace ctxmap::io

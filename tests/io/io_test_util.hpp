@@ -1,10 +1,8 @@
 #pragma once
-// Shared fixtures for the io tests: unique temporary directories and a small synthetic recording.
+// Shared fixtures for the io tests: temporary directories and a small synthetic recording.
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
-#include <atomic>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -14,35 +12,13 @@
 #include "ctxmap/core/error.hpp"
 #include "ctxmap/io/atomic_write.hpp"
 #include "ctxmap/io/recording.hpp"
+#include "temp_dir.hpp"
 
 namespace ctxmap::io::test {
 
 namespace fs = std::filesystem;
 
-// A fresh directory under the system temp dir, removed with everything in it on destruction.
-class TempDir {
- public:
-  TempDir() {
-    static std::atomic<int> counter{0};
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    const std::string test = info ? std::string(info->test_suite_name()) + "." + info->name() : "x";
-    path_ = fs::temp_directory_path() / ("ctxmap-io-" + test + "-" + std::to_string(::getpid()) +
-                                         "-" + std::to_string(counter++));
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  const fs::path& path() const { return path_; }
-  fs::path operator/(const std::string& name) const { return path_ / name; }
-
- private:
-  fs::path path_;
-};
+using TempDir = ctxmap::testing::TempDir;
 
 inline RecordingInfo make_info(const std::string& scan_format = "binary",
                                const std::string& image_format = "png") {

@@ -3,8 +3,11 @@
 
 #include <algorithm>
 #include <opencv2/imgcodecs.hpp>
+#include <sstream>
 
+#include "ctxmap/io/csv.hpp"
 #include "ctxmap/io/recording.hpp"
+#include "ctxmap/io/recording_check.hpp"
 #include "ctxmap/io/scan_file.hpp"
 #include "io_test_util.hpp"
 
@@ -47,6 +50,21 @@ class RecordingErrors : public ::testing::Test {
     const auto pos = text.find(needle);
     EXPECT_NE(pos, std::string::npos) << needle;
     return 1 + static_cast<int>(std::count(text.begin(), text.begin() + pos, '\n'));
+  }
+
+  // Sets one cell of a CSV table of the recording; row 0 is the first data row.
+  void set_cell(const std::string& file, std::size_t row, std::size_t column,
+                const std::string& value) {
+    std::vector<std::string> lines;
+    std::istringstream in(test::slurp(dir_ / file));
+    for (std::string l; std::getline(in, l);) lines.push_back(l);
+    auto cells = split_csv_line(lines.at(row + 1), {});
+    cells.at(column) = value;
+    std::string joined, text;
+    for (std::size_t i = 0; i < cells.size(); ++i) joined += (i ? "," : "") + cells[i];
+    lines[row + 1] = joined;
+    for (const auto& l : lines) text += l + "\n";
+    test::spit(dir_ / file, text);
   }
 
   std::string png(int w, int h, int type) {
@@ -189,6 +207,78 @@ TEST_F(RecordingErrors, GtObjects) {
   edit("gt/objects.yaml", "carrier: 1", "carrier: 9");
   expect_open_error("gt/objects.yaml", line_of("gt/objects.yaml", "carrier: 9"),
                     "objects[1].carrier", "no object with id 9");
+}
+
+TEST_F(RecordingErrors, OdometryBeyondThePlausibleMagnitude) {
+  set_cell("frames.csv", 1, 2, "1e300");
+  expect_open_error("frames.csv", 3, "odom_x", "beyond the plausible magnitude");
+  set_cell("frames.csv", 1, 2, "-2e6");
+  expect_open_error("frames.csv", 3, "odom_x", "-2e6");
+  set_cell("frames.csv", 1, 2, "-999999");  // negative and within the bound: valid
+  ASSERT_NO_THROW(Recording::open(dir_));
+  set_cell("frames.csv", 2, 4, "nan");
+  expect_open_error("frames.csv", 4, "odom_theta", "finite");
+}
+
+TEST_F(RecordingErrors, GroundTruthPoseBeyondThePlausibleMagnitude) {
+  set_cell("gt/poses.csv", 3, 3, "1e300");
+  expect_open_error("gt/poses.csv", 5, "y", "magnitude");
+  set_cell("gt/poses.csv", 3, 3, "inf");
+  expect_open_error("gt/poses.csv", 5, "y", "finite");
+}
+
+TEST_F(RecordingErrors, CalibrationBeyondThePlausibleMagnitude) {
+  edit("recording.yaml", "      range_max: 20\n", "      range_max: 1e300\n");
+  expect_open_error("recording.yaml", line_of("recording.yaml", "range_max: 1e300"),
+                    "calibration.lasers[0].range_max", "magnitude");
+  edit("recording.yaml", "      range_max: 1e300\n", "      range_max: 20\n");
+  edit("recording.yaml", "angle_increment: 0.1\n", "angle_increment: 1e-300\n");
+  expect_open_error("recording.yaml", line_of("recording.yaml", "1e-300"),
+                    "calibration.lasers[0].angle_increment", "beams");
+  edit("recording.yaml", "angle_increment: 1e-300\n", "angle_increment: 0.1\n");
+  edit("recording.yaml", "    fx: 30.1\n", "    fx: -30.1\n");
+  expect_open_error("recording.yaml", line_of("recording.yaml", "fx: -30.1"),
+                    "calibration.camera.fx", "must be > 0");
+}
+
+TEST_F(RecordingErrors, DirectoryInPlaceOfFramesCsv) {
+  fs::remove(dir_ / "frames.csv");
+  fs::create_directory(dir_ / "frames.csv");
+  expect_open_error("frames.csv", 0, "", "is a directory");
+}
+
+TEST_F(RecordingErrors, TruncatedImageFailsOnLoadNamingTheFile) {
+  // The header survives, so open() passes; decoding would give a partly grey image.
+  const auto p = dir_ / "images/000002.png";
+  const std::string bytes = test::slurp(p);
+  test::spit(p, bytes.substr(0, bytes.size() - 20));
+  const Recording rec = Recording::open(dir_);
+  const core::Error e = expect_error([&] { rec.load_image(2); });
+  EXPECT_EQ(e.location().file, p.string());
+  EXPECT_NE(std::string(e.what()).find("truncated PNG"), std::string::npos) << e.what();
+  const core::Error v = expect_error([&] { verify_recording_data(rec); });
+  EXPECT_EQ(v.location().file, p.string());
+}
+
+TEST_F(RecordingErrors, TruncatedMaskFailsTheDataCheck) {
+  const auto p = dir_ / "gt/masks/000004.png";
+  const std::string bytes = test::slurp(p);
+  test::spit(p, bytes.substr(0, bytes.size() / 2));
+  const Recording rec = Recording::open(dir_);
+  const core::Error e = expect_error([&] { verify_recording_data(rec); });
+  EXPECT_EQ(e.location().file, p.string());
+}
+
+TEST_F(RecordingErrors, DataCheckOfAGoodRecordingReadsEverything) {
+  const Recording rec = Recording::open(dir_);
+  std::size_t calls = 0;
+  const RecordingCheckSummary s =
+      verify_recording_data(rec, [&](std::size_t, std::size_t) { ++calls; });
+  EXPECT_EQ(calls, rec.frames().size());
+  EXPECT_EQ(s.images, 3u);  // frames 0, 2, 4
+  EXPECT_EQ(s.masks, 3u);
+  EXPECT_EQ(s.scans, 9u);  // two lasers, frame 2 without the rear scan
+  EXPECT_EQ(s.beam_files, 9u);
 }
 
 }  // namespace

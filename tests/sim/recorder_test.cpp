@@ -2,13 +2,16 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
 
+#include "ctxmap/core/config_fields.hpp"
 #include "ctxmap/core/error.hpp"
 #include "ctxmap/io/recording.hpp"
 #include "sim_test_util.hpp"
+#include "temp_dir.hpp"
 
 namespace ctxmap::sim {
 namespace {
@@ -38,11 +41,12 @@ SimulateSummary run(const Scene& scene, const fs::path& out, std::uint64_t seed)
 
 TEST(Recorder, SameSeedSameBytesOtherSeedOtherNoise) {
   const Scene scene = parse_scene(testing::simple_scene_yaml(), "simple.yaml");
-  testing::TempDir a("rec-a"), b("rec-b"), c("rec-c");
-  const SimulateSummary s = run(scene, a.path, 5);
-  run(scene, b.path, 5);
-  run(scene, c.path, 6);
-  const auto fa = read_tree(a.path), fb = read_tree(b.path), fc = read_tree(c.path);
+  ctxmap::testing::TempDir tmp("rec");
+  const fs::path a = tmp / "a", b = tmp / "b", c = tmp / "c";
+  const SimulateSummary s = run(scene, a, 5);
+  run(scene, b, 5);
+  run(scene, c, 6);
+  const auto fa = read_tree(a), fb = read_tree(b), fc = read_tree(c);
   ASSERT_GT(fa.size(), 10u);
   EXPECT_EQ(fa, fb);
   EXPECT_NE(fa.at("frames.csv"), fc.at("frames.csv"));      // odometry noise differs
@@ -55,9 +59,9 @@ TEST(Recorder, SameSeedSameBytesOtherSeedOtherNoise) {
 
 TEST(Recorder, RecordingOpensWithFullGroundTruth) {
   const Scene scene = parse_scene(testing::simple_scene_yaml(), "simple.yaml");
-  testing::TempDir dir("rec-open");
-  run(scene, dir.path, 1);
-  const io::Recording rec = io::Recording::open(dir.path);
+  ctxmap::testing::TempDir tmp("rec-open");
+  run(scene, tmp / "rec", 1);
+  const io::Recording rec = io::Recording::open(tmp / "rec");
   ASSERT_TRUE(rec.ground_truth().has_value());
   const auto& gt = *rec.ground_truth();
   EXPECT_EQ(gt.poses.size(), rec.frames().size());
@@ -82,12 +86,13 @@ TEST(Recorder, RecordingOpensWithFullGroundTruth) {
 
 TEST(Recorder, MotionBlurChangesTheImageButNotTheMask) {
   Scene scene = parse_scene(testing::simple_scene_yaml(), "simple.yaml");
-  testing::TempDir sharp("rec-sharp"), blurred("rec-blur");
-  run(scene, sharp.path, 2);
+  ctxmap::testing::TempDir tmp("rec-blur");
+  const fs::path sharp = tmp / "sharp", blurred = tmp / "blurred";
+  run(scene, sharp, 2);
   scene.robot.camera.motion_blur_samples = 4;
   scene.robot.camera.exposure_s = 0.2;
-  run(scene, blurred.path, 2);
-  const io::Recording a = io::Recording::open(sharp.path), b = io::Recording::open(blurred.path);
+  run(scene, blurred, 2);
+  const io::Recording a = io::Recording::open(sharp), b = io::Recording::open(blurred);
   // Frame 6 has an image and is mid-drive: the camera moves 10 cm during the exposure.
   const cv::Mat ia = a.load_image(6), ib = b.load_image(6);
   ASSERT_FALSE(ia.empty());
@@ -97,15 +102,41 @@ TEST(Recorder, MotionBlurChangesTheImageButNotTheMask) {
 
 TEST(Recorder, ExistingOutputIsRefusedAndLeftUntouched) {
   const Scene scene = parse_scene(testing::simple_scene_yaml(), "simple.yaml");
-  testing::TempDir dir("rec-exists");
-  fs::create_directories(dir.path);
-  std::ofstream(dir.path / "keep.txt") << "mine";
-  EXPECT_THROW(run(scene, dir.path, 1), core::Error);
-  EXPECT_TRUE(fs::exists(dir.path / "keep.txt"));
+  ctxmap::testing::TempDir tmp("rec-exists");
+  const fs::path dir = tmp / "rec";
+  fs::create_directories(dir);
+  std::ofstream(dir / "keep.txt") << "mine";
+  EXPECT_THROW(run(scene, dir, 1), core::Error);
+  EXPECT_TRUE(fs::exists(dir / "keep.txt"));
   // No staging directory is left beside it.
-  for (const auto& e : fs::directory_iterator(dir.path.parent_path()))
-    EXPECT_EQ(e.path().filename().string().find(dir.path.filename().string() + ".tmp"),
-              std::string::npos);
+  for (const auto& e : fs::directory_iterator(tmp.path()))
+    EXPECT_EQ(e.path().filename().string().find("rec.tmp"), std::string::npos);
+}
+
+TEST(Recorder, ConfigBoundsAreCheckedWhenReadAndWhenBuiltInCode) {
+  RecorderConfig c;
+  try {
+    core::read_yaml(YAML::Load("image_format: jpg\njpeg_quality: 101\n"), c, "c.yaml");
+    ADD_FAILURE() << "no error";
+  } catch (const core::Error& e) {
+    EXPECT_EQ(e.location().line, 2);
+    EXPECT_EQ(e.location().field, "jpeg_quality");
+    EXPECT_NE(std::string(e.what()).find("[1, 100]"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(core::read_yaml(YAML::Load("threads: -1\n"), c, "c.yaml"), core::Error);
+  // simulate() validates before it creates anything.
+  const Scene scene = parse_scene(testing::simple_scene_yaml(), "simple.yaml");
+  ctxmap::testing::TempDir tmp("rec-config");
+  SimulateOptions o;
+  o.out = tmp / "rec";
+  o.config.jpeg_quality = 0;
+  try {
+    simulate(scene, o);
+    ADD_FAILURE() << "no error";
+  } catch (const core::Error& e) {
+    EXPECT_EQ(e.location().field, "simulate.jpeg_quality") << e.what();
+  }
+  EXPECT_FALSE(fs::exists(tmp / "rec"));
 }
 
 }  // namespace

@@ -1,8 +1,6 @@
 #pragma once
 // Small scenes written inline, so each test states the geometry it checks.
 
-#include <filesystem>
-#include <random>
 #include <string>
 
 #include "ctxmap/sim/scene.hpp"
@@ -34,20 +32,5 @@ route:
   waypoints: [{x: 1.5, y: 4.0}, {x: 3.0, y: 4.0}]
 )";
 }
-
-inline std::filesystem::path unique_temp_dir(const std::string& tag) {
-  std::random_device rd;
-  return std::filesystem::temp_directory_path() /
-         ("ctxmap-test-" + tag + "-" + std::to_string(rd()) + std::to_string(rd()));
-}
-
-struct TempDir {
-  explicit TempDir(const std::string& tag) : path(unique_temp_dir(tag)) {}
-  ~TempDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path, ec);
-  }
-  std::filesystem::path path;
-};
 
 }  // namespace ctxmap::sim::testing

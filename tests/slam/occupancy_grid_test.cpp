@@ -16,6 +16,7 @@
 #include "ctxmap/slam/input.hpp"
 #include "ctxmap/slam/map_export.hpp"
 #include "demo_recording.hpp"
+#include "temp_dir.hpp"
 
 namespace ctxmap::slam {
 namespace {
@@ -187,12 +188,9 @@ TEST(OccupancyGrid, RectangleRoomFromSimulatedScans) {
 
 TEST(OccupancyGrid, GmPointsCsvRoundTrip) {
   const std::vector<GmPoint> pts{{Vec2(1.5, -2.25), 3, 0, 4}, {Vec2(0.1, 1e-3), 10, 1, 1}};
-  const auto path =
-      std::filesystem::temp_directory_path() /
-      ("ctxmap-gm-" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) + ".csv");
-  write_gm_points(path, pts);
-  const auto back = read_gm_points(path);
-  std::filesystem::remove(path);
+  const ctxmap::testing::TempDir tmp("gm");
+  write_gm_points(tmp / "gm.csv", pts);
+  const auto back = read_gm_points(tmp / "gm.csv");
   ASSERT_EQ(back.size(), pts.size());
   for (std::size_t i = 0; i < pts.size(); ++i) {
     EXPECT_EQ(back[i].p, pts[i].p);

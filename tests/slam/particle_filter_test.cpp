@@ -15,6 +15,7 @@
 #include "ctxmap/slam/input.hpp"
 #include "ctxmap/slam/run_slam.hpp"
 #include "demo_recording.hpp"
+#include "temp_dir.hpp"
 
 namespace ctxmap::slam {
 namespace {
@@ -82,11 +83,10 @@ route:
   turn_rate: 0.6
   waypoints: [{x: 1.2, y: 1.2}, {x: 12.8, y: 1.2}, {x: 12.8, y: 8.8}, {x: 1.2, y: 8.8}, {x: 1.2, y: 1.2}, {x: 8.0, y: 1.2}]
 )";
-  const fs::path dir =
-      fs::temp_directory_path() / ("ctxmap-corridor-" + std::to_string(::getpid()));
+  const ctxmap::testing::TempDir tmp("corridor");
+  const fs::path dir = tmp / "rec";
   sim::SimulateOptions o;
   o.out = dir;
-  o.overwrite = true;
   sim::simulate(sim::parse_scene(yaml, "corridor.yaml"), o);
   const io::Recording rec = io::Recording::open(dir);
   const auto frames = frames_from_recording(rec);
@@ -98,7 +98,6 @@ route:
   EXPECT_LT(slam_ate, 0.1);
   EXPECT_LT(slam_ate * 5, odom_ate);
   EXPECT_GT(r.stats.processed, 20);
-  fs::remove_all(dir);
 }
 
 TEST(ParticleFilter, DemoHallTrajectoryWithinFiveCentimetres) {

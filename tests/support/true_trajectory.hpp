@@ -4,15 +4,12 @@
 
 #include "ctxmap/core/trajectory.hpp"
 #include "ctxmap/io/recording.hpp"
+#include "ctxmap/io/true_trajectory.hpp"
 
 namespace ctxmap::testing {
 
 inline core::Trajectory true_trajectory(const io::Recording& rec) {
-  core::Trajectory poses;
-  for (std::size_t i = 0; i < rec.frames().size(); ++i)
-    poses.push_back(
-        {rec.frames()[i].index, rec.frames()[i].stamp_ns, rec.ground_truth()->poses[i]});
-  return poses;
+  return io::true_trajectory(rec);
 }
 
 }  // namespace ctxmap::testing
