@@ -134,7 +134,8 @@ SlamStageSummary run_slam_stage(const std::vector<slam::LaserFrame>& frames,
 
   std::error_code ec;
   fs::create_directories(out, ec);
-  if (ec) throw core::Error("cannot create the run directory: " + ec.message(), {out.string()});
+  if (ec)
+    throw core::Error("cannot create the run directory: " + ec.message(), {out.string(), 0, ""});
   try {
     io::write_poses_csv(out / "poses.csv", poses);
     slam::write_gm_points(out / "gm_points.csv", points);
