@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <map>
 #include <mutex>
 #include <opencv2/imgcodecs.hpp>
@@ -189,6 +190,56 @@ std::string encode_image(const cv::Mat& image, const std::string& ext, std::vect
   return std::string(buf.begin(), buf.end());
 }
 
+// What a frame to write carries besides scans and image, after checking it against the
+// calibration; `bad` throws.
+struct FrameContents {
+  bool has_mask = false;
+  std::vector<bool> has_beams;
+};
+
+FrameContents check_frame_data(const RecordingInfo& info, bool with_gt, int index,
+                               const FrameData& frame,
+                               const std::function<void(const std::string&)>& bad) {
+  const auto& cal = info.calibration;
+  const std::size_t nl = cal.lasers.size();
+  if (index < 0) bad("negative frame index");
+  if (!frame.scans.empty() && frame.scans.size() != nl)
+    bad(fmt::format("{} scans given, the calibration has {} lasers", frame.scans.size(), nl));
+  for (std::size_t k = 0; k < frame.scans.size(); ++k)
+    if (!frame.scans[k].empty() &&
+        frame.scans[k].size() != static_cast<std::size_t>(cal.lasers[k].beam_count()))
+      bad(fmt::format("scan of laser '{}' has {} beams, expected {}", cal.lasers[k].name,
+                      frame.scans[k].size(), cal.lasers[k].beam_count()));
+  if (!frame.image.empty()) {
+    if (frame.image.type() != CV_8UC3) bad("image must be BGR 8UC3");
+    if (frame.image.cols != cal.camera.width || frame.image.rows != cal.camera.height)
+      bad(fmt::format("image is {}x{}, the camera is {}x{}", frame.image.cols, frame.image.rows,
+                      cal.camera.width, cal.camera.height));
+  }
+  const bool has_mask = with_gt && !frame.gt_mask.empty();
+  if (has_mask) {
+    if (frame.image.empty()) bad("a ground-truth mask needs an image in the same frame");
+    if (frame.gt_mask.type() != CV_16UC1) bad("ground-truth mask must be 16UC1");
+    if (frame.gt_mask.size() != frame.image.size())
+      bad("ground-truth mask and image differ in size");
+  }
+  std::vector<bool> has_beams(nl, false);
+  if (with_gt) {
+    if (!frame.gt_beams.empty() && frame.gt_beams.size() != nl)
+      bad(fmt::format("{} beam id lists given, the calibration has {} lasers",
+                      frame.gt_beams.size(), nl));
+    for (std::size_t k = 0; k < frame.gt_beams.size(); ++k) {
+      if (frame.gt_beams[k].empty()) continue;
+      const std::size_t scan_size = k < frame.scans.size() ? frame.scans[k].size() : 0;
+      if (frame.gt_beams[k].size() != scan_size)
+        bad(fmt::format("{} beam ids for laser '{}' whose scan has {} beams",
+                        frame.gt_beams[k].size(), cal.lasers[k].name, scan_size));
+      has_beams[k] = true;
+    }
+  }
+  return {has_mask, has_beams};
+}
+
 }  // namespace
 
 const GtObject* GroundTruth::find(int id) const {
@@ -354,41 +405,9 @@ void RecordingWriter::write_frame(int index, const FrameData& frame) {
     m.fail(fmt::format("frame {}: {}", index, message));
   };
   // Validate everything before touching the disk or the row table.
-  if (index < 0) bad("negative frame index");
-  if (!frame.scans.empty() && frame.scans.size() != nl)
-    bad(fmt::format("{} scans given, the calibration has {} lasers", frame.scans.size(), nl));
-  for (std::size_t k = 0; k < frame.scans.size(); ++k)
-    if (!frame.scans[k].empty() &&
-        frame.scans[k].size() != static_cast<std::size_t>(cal.lasers[k].beam_count()))
-      bad(fmt::format("scan of laser '{}' has {} beams, expected {}", cal.lasers[k].name,
-                      frame.scans[k].size(), cal.lasers[k].beam_count()));
-  if (!frame.image.empty()) {
-    if (frame.image.type() != CV_8UC3) bad("image must be BGR 8UC3");
-    if (frame.image.cols != cal.camera.width || frame.image.rows != cal.camera.height)
-      bad(fmt::format("image is {}x{}, the camera is {}x{}", frame.image.cols, frame.image.rows,
-                      cal.camera.width, cal.camera.height));
-  }
-  const bool has_mask = m.with_gt && !frame.gt_mask.empty();
-  if (has_mask) {
-    if (frame.image.empty()) bad("a ground-truth mask needs an image in the same frame");
-    if (frame.gt_mask.type() != CV_16UC1) bad("ground-truth mask must be 16UC1");
-    if (frame.gt_mask.size() != frame.image.size())
-      bad("ground-truth mask and image differ in size");
-  }
-  std::vector<bool> has_beams(nl, false);
-  if (m.with_gt) {
-    if (!frame.gt_beams.empty() && frame.gt_beams.size() != nl)
-      bad(fmt::format("{} beam id lists given, the calibration has {} lasers",
-                      frame.gt_beams.size(), nl));
-    for (std::size_t k = 0; k < frame.gt_beams.size(); ++k) {
-      if (frame.gt_beams[k].empty()) continue;
-      const std::size_t scan_size = k < frame.scans.size() ? frame.scans[k].size() : 0;
-      if (frame.gt_beams[k].size() != scan_size)
-        bad(fmt::format("{} beam ids for laser '{}' whose scan has {} beams",
-                        frame.gt_beams[k].size(), cal.lasers[k].name, scan_size));
-      has_beams[k] = true;
-    }
-  }
+  const FrameContents contents = check_frame_data(m.info, m.with_gt, index, frame, bad);
+  const bool has_mask = contents.has_mask;
+  const std::vector<bool>& has_beams = contents.has_beams;
 
   {
     std::lock_guard lock(m.mutex);

@@ -32,12 +32,7 @@ void check_positive(double value, const YAML::Node& node, const std::string& fil
   if (!(value > 0)) fail_at(node, file, field, "must be greater than 0");
 }
 
-void validate(Scene& scene, const YAML::Node& root, const std::string& file) {
-  const YAML::Node hall = child_or(root, "hall");
-  check_positive(scene.hall.size_x, child_or(hall, "size_x"), file, "hall.size_x");
-  check_positive(scene.hall.size_y, child_or(hall, "size_y"), file, "hall.size_y");
-  check_positive(scene.hall.height, child_or(hall, "height"), file, "hall.height");
-
+void validate_objects(Scene& scene, const YAML::Node& root, const std::string& file) {
   const YAML::Node objects = root["objects"];
   std::set<int> ids;
   std::map<std::string, std::size_t> names;
@@ -94,8 +89,9 @@ void validate(Scene& scene, const YAML::Node& root, const std::string& file) {
     for (std::string cur = o.on; !cur.empty(); cur = scene.objects[names.at(cur)].on)
       if (!chain.insert(cur).second) fail_at(node, file, path, "carriers form a loop");
   }
+}
 
-  const YAML::Node robot = child_or(root, "robot");
+void validate_lasers(const Scene& scene, const YAML::Node& robot, const std::string& file) {
   const RobotSpec& r = scene.robot;
   if (r.lasers.empty()) fail_at(robot, file, "robot.lasers", "at least one laser is needed");
   std::set<std::string> sensor_names{r.camera.name};
@@ -117,6 +113,11 @@ void validate(Scene& scene, const YAML::Node& root, const std::string& file) {
     if (l.dropout_prob < 0 || l.dropout_prob > 1)
       fail_at(child_or(ln, "dropout_prob"), file, path + ".dropout_prob", "must be in 0..1");
   }
+}
+
+void validate_camera_and_rates(const Scene& scene, const YAML::Node& robot,
+                               const std::string& file) {
+  const RobotSpec& r = scene.robot;
   const YAML::Node cam = child_or(robot, "camera");
   if (r.camera.width < 8 || r.camera.height < 8 || r.camera.width > 8192 || r.camera.height > 8192)
     fail_at(child_or(cam, "width"), file, "robot.camera.width",
@@ -132,6 +133,33 @@ void validate(Scene& scene, const YAML::Node& root, const std::string& file) {
   if (r.camera_rate_hz > r.laser_rate_hz)
     fail_at(child_or(robot, "camera_rate_hz"), file, "robot.camera_rate_hz",
             "must not exceed laser_rate_hz (frames run at the laser rate)");
+  auto not_negative = [&](double v, const YAML::Node& parent, const std::string& section,
+                          const std::string& key) {
+    if (!(v >= 0))
+      fail_at(child_or(parent, key), file, "robot." + section + "." + key, "must not be negative");
+  };
+  not_negative(r.camera.noise_std, cam, "camera", "noise_std");
+  not_negative(r.camera.exposure_s, cam, "camera", "exposure_s");
+  if (!(r.camera.vignetting >= 0 && r.camera.vignetting <= 1))
+    fail_at(child_or(cam, "vignetting"), file, "robot.camera.vignetting", "must be in 0..1");
+  const YAML::Node odo = child_or(robot, "odometry");
+  const OdometryNoiseSpec& n = r.odometry;
+  not_negative(n.scale_error_std, odo, "odometry", "scale_error_std");
+  not_negative(n.translation_noise, odo, "odometry", "translation_noise");
+  not_negative(n.rotation_noise, odo, "odometry", "rotation_noise");
+  not_negative(n.heading_drift_noise, odo, "odometry", "heading_drift_noise");
+}
+
+void validate(Scene& scene, const YAML::Node& root, const std::string& file) {
+  const YAML::Node hall = child_or(root, "hall");
+  check_positive(scene.hall.size_x, child_or(hall, "size_x"), file, "hall.size_x");
+  check_positive(scene.hall.size_y, child_or(hall, "size_y"), file, "hall.size_y");
+  check_positive(scene.hall.height, child_or(hall, "height"), file, "hall.height");
+
+  validate_objects(scene, root, file);
+  const YAML::Node robot = child_or(root, "robot");
+  validate_lasers(scene, robot, file);
+  validate_camera_and_rates(scene, robot, file);
 
   const YAML::Node route = child_or(root, "route");
   check_positive(scene.route.speed, child_or(route, "speed"), file, "route.speed");
