@@ -348,16 +348,20 @@ TEST(ConfigFields, BoundsNameFileLineAndKey) {
   EXPECT_EQ(zero.location().line, 2);
   EXPECT_EQ(zero.location().field, "resolution");
   EXPECT_EQ(zero.message(), "must be > 0 (got 0)");
-  const Error neg = expect_error([&] { read_yaml(YAML::Load("workers: -3\n"), b, "b.yaml"); });
+  // A fresh struct each time: the failed read above left resolution at 0.
+  const Error neg =
+      expect_error([&] { read_yaml(YAML::Load("workers: -3\n"), b = Bounded{}, "b.yaml"); });
   EXPECT_EQ(neg.message(), "must be >= 1 (got -3)");
-  const Error out = expect_error([&] { read_yaml(YAML::Load("jitter: 1.5\n"), b, "b.yaml"); });
+  const Error out =
+      expect_error([&] { read_yaml(YAML::Load("jitter: 1.5\n"), b = Bounded{}, "b.yaml"); });
   EXPECT_EQ(out.message(), "must be in [0, 1] (got 1.5)");
-  const Error rule =
-      expect_error([&] { read_yaml(YAML::Load("\nurl: file:///etc/passwd\n"), b, "b.yaml"); });
+  const Error rule = expect_error(
+      [&] { read_yaml(YAML::Load("\nurl: file:///etc/passwd\n"), b = Bounded{}, "b.yaml"); });
   EXPECT_EQ(rule.location().line, 2);
   EXPECT_EQ(rule.location().field, "url");
   EXPECT_EQ(rule.message(), "must start with http://");
   // Values inside the bounds land.
+  b = Bounded{};
   read_yaml(YAML::Load("workers: 1\njitter: 1\nresolution: 0.1\n"), b, "b.yaml");
   EXPECT_EQ(b.workers, 1);
   EXPECT_DOUBLE_EQ(b.jitter, 1.0);
