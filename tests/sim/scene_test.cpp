@@ -121,6 +121,16 @@ TEST(Scene, RejectsInconsistentObjects) {
       std::string::npos);
 }
 
+TEST(Scene, NegativeSensorNoiseNamesTheField) {
+  const std::string route = "route: {waypoints: [{x: 0, y: 0}, {x: 1, y: 0}]}\n";
+  std::string e = error_of("name: x\nrobot:\n  camera: {noise_std: -1}\n" + route);
+  EXPECT_NE(e.find("bad.yaml:3: robot.camera.noise_std"), std::string::npos) << e;
+  e = error_of("name: x\nrobot:\n  camera: {vignetting: 1.5}\n" + route);
+  EXPECT_NE(e.find("robot.camera.vignetting"), std::string::npos) << e;
+  e = error_of("name: x\nrobot:\n  odometry:\n    translation_noise: -0.1\n" + route);
+  EXPECT_NE(e.find("bad.yaml:4: robot.odometry.translation_noise"), std::string::npos) << e;
+}
+
 TEST(Scene, CarriedObjectsStandOnTheirCarrier) {
   const Scene s = parse_scene(R"(name: stack
 objects:
