@@ -197,7 +197,7 @@ TEST(Cli, ConfigRangeErrorsNameTheLine) {
   std::ofstream(cfg) << "simulate:\n  jpeg_quality: 0\n";
   const Result r = run("config check " + cfg.string());
   EXPECT_EQ(r.code, 1);
-  EXPECT_NE(r.out.find("c.yaml:2: simulate.jpeg_quality: must be in 1..100"), std::string::npos)
+  EXPECT_NE(r.out.find("c.yaml:2: simulate.jpeg_quality: must be in [1, 100]"), std::string::npos)
       << r.out;
 }
 

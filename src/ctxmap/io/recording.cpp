@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
+#include <functional>
 #include <map>
 #include <mutex>
 #include <opencv2/imgcodecs.hpp>
@@ -11,8 +13,10 @@
 #include "ctxmap/core/error.hpp"
 #include "ctxmap/io/atomic_write.hpp"
 #include "ctxmap/io/csv.hpp"
+#include "ctxmap/io/image_file.hpp"
 #include "ctxmap/io/image_header.hpp"
 #include "ctxmap/io/recording_layout.hpp"
+#include "ctxmap/io/recording_limits.hpp"
 #include "ctxmap/io/recording_yaml.hpp"
 #include "ctxmap/io/scan_file.hpp"
 
@@ -41,6 +45,20 @@ void check_reference(const CsvReader& csv, std::size_t column, const fs::path& d
     csv.fail(column, "referenced file not found: " + (dir / p).string());
 }
 
+// A pose coordinate: finite (CsvReader) and within kMaxMagnitude.
+double coordinate(const CsvReader& csv, std::size_t column) {
+  const double v = csv.get_double(column);
+  if (std::abs(v) > kMaxMagnitude)
+    csv.fail(column, fmt::format("{} is beyond the plausible magnitude {:g} (kMaxMagnitude, see "
+                                 "docs/recording-format.md)",
+                                 csv.cell(column), kMaxMagnitude));
+  return v;
+}
+
+core::Pose2 pose_columns(const CsvReader& csv, std::size_t first) {
+  return {coordinate(csv, first), coordinate(csv, first + 1), coordinate(csv, first + 2)};
+}
+
 std::vector<FrameRecord> read_frames(const fs::path& dir, const RecordingInfo& info) {
   const auto& cal = info.calibration;
   CsvReader csv(dir / layout::kFramesCsv);
@@ -54,7 +72,7 @@ std::vector<FrameRecord> read_frames(const fs::path& dir, const RecordingInfo& i
                               frames.size()));
     // Stamps may go backwards in real data (clock jumps); they are kept as given.
     f.stamp_ns = csv.get_int64(1);
-    f.odom = {csv.get_double(2), csv.get_double(3), csv.get_double(4)};
+    f.odom = pose_columns(csv, 2);
     f.image = csv.cell(5);
     if (!f.image.empty()) {
       check_reference(csv, 5, dir, f.image);
@@ -104,7 +122,7 @@ std::vector<core::Pose2> read_gt_poses(const fs::path& file,
       csv.fail(0, fmt::format("expected index {} (one row per frame, in order)", i));
     if (csv.get_int64(1) != frames[i].stamp_ns)
       csv.fail(1, fmt::format("differs from frames.csv ({}) for frame {}", frames[i].stamp_ns, i));
-    poses.push_back({csv.get_double(2), csv.get_double(3), csv.get_double(4)});
+    poses.push_back(pose_columns(csv, 2));
   }
   if (poses.size() != frames.size())
     throw core::Error(fmt::format("has {} poses but frames.csv has {} frames (one pose per frame)",
@@ -170,6 +188,56 @@ std::string encode_image(const cv::Mat& image, const std::string& ext, std::vect
   }
   if (!ok) throw core::Error("cannot encode " + what + " as " + ext);
   return std::string(buf.begin(), buf.end());
+}
+
+// What a frame to write carries besides scans and image, after checking it against the
+// calibration; `bad` throws.
+struct FrameContents {
+  bool has_mask = false;
+  std::vector<bool> has_beams;
+};
+
+FrameContents check_frame_data(const RecordingInfo& info, bool with_gt, int index,
+                               const FrameData& frame,
+                               const std::function<void(const std::string&)>& bad) {
+  const auto& cal = info.calibration;
+  const std::size_t nl = cal.lasers.size();
+  if (index < 0) bad("negative frame index");
+  if (!frame.scans.empty() && frame.scans.size() != nl)
+    bad(fmt::format("{} scans given, the calibration has {} lasers", frame.scans.size(), nl));
+  for (std::size_t k = 0; k < frame.scans.size(); ++k)
+    if (!frame.scans[k].empty() &&
+        frame.scans[k].size() != static_cast<std::size_t>(cal.lasers[k].beam_count()))
+      bad(fmt::format("scan of laser '{}' has {} beams, expected {}", cal.lasers[k].name,
+                      frame.scans[k].size(), cal.lasers[k].beam_count()));
+  if (!frame.image.empty()) {
+    if (frame.image.type() != CV_8UC3) bad("image must be BGR 8UC3");
+    if (frame.image.cols != cal.camera.width || frame.image.rows != cal.camera.height)
+      bad(fmt::format("image is {}x{}, the camera is {}x{}", frame.image.cols, frame.image.rows,
+                      cal.camera.width, cal.camera.height));
+  }
+  const bool has_mask = with_gt && !frame.gt_mask.empty();
+  if (has_mask) {
+    if (frame.image.empty()) bad("a ground-truth mask needs an image in the same frame");
+    if (frame.gt_mask.type() != CV_16UC1) bad("ground-truth mask must be 16UC1");
+    if (frame.gt_mask.size() != frame.image.size())
+      bad("ground-truth mask and image differ in size");
+  }
+  std::vector<bool> has_beams(nl, false);
+  if (with_gt) {
+    if (!frame.gt_beams.empty() && frame.gt_beams.size() != nl)
+      bad(fmt::format("{} beam id lists given, the calibration has {} lasers",
+                      frame.gt_beams.size(), nl));
+    for (std::size_t k = 0; k < frame.gt_beams.size(); ++k) {
+      if (frame.gt_beams[k].empty()) continue;
+      const std::size_t scan_size = k < frame.scans.size() ? frame.scans[k].size() : 0;
+      if (frame.gt_beams[k].size() != scan_size)
+        bad(fmt::format("{} beam ids for laser '{}' whose scan has {} beams",
+                        frame.gt_beams[k].size(), cal.lasers[k].name, scan_size));
+      has_beams[k] = true;
+    }
+  }
+  return {has_mask, has_beams};
 }
 
 }  // namespace
@@ -244,18 +312,14 @@ cv::Mat Recording::load_image(std::size_t frame) const {
   check_frame(*this, frame);
   const FrameRecord& f = frames_[frame];
   if (f.image.empty()) return {};
-  const fs::path p = dir_ / f.image;
-  cv::Mat img = cv::imread(p.string(), cv::IMREAD_COLOR);
-  if (img.empty()) throw core::Error("cannot decode image", {p.string(), 0, ""});
-  return img;
+  return read_image_file(dir_ / f.image, cv::IMREAD_COLOR);
 }
 
 cv::Mat Recording::load_gt_mask(std::size_t frame) const {
   check_frame(*this, frame);
   if (!gt_ || !gt_->has_masks || frames_[frame].image.empty()) return {};
   const fs::path p = dir_ / layout::mask_path(frames_[frame].index);
-  cv::Mat mask = cv::imread(p.string(), cv::IMREAD_UNCHANGED);
-  if (mask.empty()) throw core::Error("cannot decode mask", {p.string(), 0, ""});
+  cv::Mat mask = read_image_file(p, cv::IMREAD_UNCHANGED);
   if (mask.type() != CV_16UC1)
     throw core::Error("a mask must be a 16-bit single-channel PNG", {p.string(), 0, ""});
   return mask;
@@ -341,41 +405,9 @@ void RecordingWriter::write_frame(int index, const FrameData& frame) {
     m.fail(fmt::format("frame {}: {}", index, message));
   };
   // Validate everything before touching the disk or the row table.
-  if (index < 0) bad("negative frame index");
-  if (!frame.scans.empty() && frame.scans.size() != nl)
-    bad(fmt::format("{} scans given, the calibration has {} lasers", frame.scans.size(), nl));
-  for (std::size_t k = 0; k < frame.scans.size(); ++k)
-    if (!frame.scans[k].empty() &&
-        frame.scans[k].size() != static_cast<std::size_t>(cal.lasers[k].beam_count()))
-      bad(fmt::format("scan of laser '{}' has {} beams, expected {}", cal.lasers[k].name,
-                      frame.scans[k].size(), cal.lasers[k].beam_count()));
-  if (!frame.image.empty()) {
-    if (frame.image.type() != CV_8UC3) bad("image must be BGR 8UC3");
-    if (frame.image.cols != cal.camera.width || frame.image.rows != cal.camera.height)
-      bad(fmt::format("image is {}x{}, the camera is {}x{}", frame.image.cols, frame.image.rows,
-                      cal.camera.width, cal.camera.height));
-  }
-  const bool has_mask = m.with_gt && !frame.gt_mask.empty();
-  if (has_mask) {
-    if (frame.image.empty()) bad("a ground-truth mask needs an image in the same frame");
-    if (frame.gt_mask.type() != CV_16UC1) bad("ground-truth mask must be 16UC1");
-    if (frame.gt_mask.size() != frame.image.size())
-      bad("ground-truth mask and image differ in size");
-  }
-  std::vector<bool> has_beams(nl, false);
-  if (m.with_gt) {
-    if (!frame.gt_beams.empty() && frame.gt_beams.size() != nl)
-      bad(fmt::format("{} beam id lists given, the calibration has {} lasers",
-                      frame.gt_beams.size(), nl));
-    for (std::size_t k = 0; k < frame.gt_beams.size(); ++k) {
-      if (frame.gt_beams[k].empty()) continue;
-      const std::size_t scan_size = k < frame.scans.size() ? frame.scans[k].size() : 0;
-      if (frame.gt_beams[k].size() != scan_size)
-        bad(fmt::format("{} beam ids for laser '{}' whose scan has {} beams",
-                        frame.gt_beams[k].size(), cal.lasers[k].name, scan_size));
-      has_beams[k] = true;
-    }
-  }
+  const FrameContents contents = check_frame_data(m.info, m.with_gt, index, frame, bad);
+  const bool has_mask = contents.has_mask;
+  const std::vector<bool>& has_beams = contents.has_beams;
 
   {
     std::lock_guard lock(m.mutex);

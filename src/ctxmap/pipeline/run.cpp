@@ -10,6 +10,7 @@
 #include "ctxmap/io/poses_csv.hpp"
 #include "ctxmap/io/recording.hpp"
 #include "ctxmap/io/recording_files.hpp"
+#include "ctxmap/io/true_trajectory.hpp"
 #include "ctxmap/pipeline/eval_stage.hpp"
 #include "ctxmap/pipeline/fusion_stage.hpp"
 #include "ctxmap/pipeline/perception_stage.hpp"
@@ -55,7 +56,7 @@ Stage slam_stage(const RunContext& c) {
     SlamStageOptions o;
     o.slam = c.config.slam;
     o.grid = c.config.map;
-    if (c.has_gt) o.ground_truth = true_trajectory_tmp(c.rec);
+    if (c.has_gt) o.ground_truth = io::true_trajectory(c.rec);
     if (c.options.oracle_poses) o.source = PoseSource::kOracle;
     const auto r = run_slam_stage(slam::frames_from_recording(c.rec), o, c.out);
     return StageOutcome{{{"frames", r.frames},
