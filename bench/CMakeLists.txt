@@ -16,5 +16,5 @@ target_compile_definitions(bench_reasoning PRIVATE CPPHTTPLIB_OPENSSL_SUPPORT CP
 
 # The parser benchmark replays the io fuzz test's corruptions on its synthetic recording.
 find_package(GTest REQUIRED)
-target_include_directories(bench_parsers PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_include_directories(bench_parsers PRIVATE ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/tests/support)
 target_link_libraries(bench_parsers PRIVATE GTest::gtest)

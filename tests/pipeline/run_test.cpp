@@ -7,10 +7,10 @@
 
 #include <filesystem>
 #include <fstream>
-#include <random>
 
 #include "ctxmap/io/atomic_write.hpp"
 #include "demo_recording.hpp"
+#include "temp_dir.hpp"
 
 namespace ctxmap::pipeline {
 namespace {
@@ -25,8 +25,8 @@ std::vector<std::string> redone(const std::vector<StageReport>& reports) {
 }
 
 TEST(RunPipeline, AllStagesThenResumeRules) {
-  std::random_device rd;
-  const fs::path out = fs::temp_directory_path() / ("ctxmap-run-" + std::to_string(rd()));
+  ctxmap::testing::TempDir tmp("run");
+  const fs::path out = tmp / "run";
   const fs::path rec = ctxmap::testing::demo_recording();
   PipelineConfig config;  // built-in segmenter, SLAM, oracle VLM
   RunOptions quiet;
@@ -65,7 +65,6 @@ TEST(RunPipeline, AllStagesThenResumeRules) {
   config.fusion.tolerance_cells = 2;
   EXPECT_EQ(redone(run_pipeline(rec, out, config, quiet)),
             (std::vector<std::string>{"fuse", "eval"}));
-  fs::remove_all(out);
 }
 
 }  // namespace

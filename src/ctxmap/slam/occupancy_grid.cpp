@@ -153,21 +153,14 @@ Vec2 OccupancyGrid::mean_endpoint(int cx, int cy) const {
   return {sum_x_[i] / hits_[i], sum_y_[i] / hits_[i]};
 }
 
-OccupancyGrid build_occupancy_grid(const std::vector<LaserFrame>& frames,
-                                   const core::Trajectory& poses, const OccupancyGridConfig& cfg) {
-  validate(cfg);
-  if (frames.size() != poses.size())
-    throw core::Error("occupancy grid: " + std::to_string(frames.size()) + " laser frames but " +
-                      std::to_string(poses.size()) + " poses");
-  std::vector<FrameTransform> tf(frames.size());
-  for (std::size_t i = 0; i < frames.size(); ++i) {
-    const core::Pose2& p = poses[i].pose;
-    tf[i] = {std::cos(p.theta), std::sin(p.theta), p.x, p.y};
-  }
+namespace {
+
+// An empty grid covering the laser origins and the endpoints truncated to max_range, with a
+// margin.
+OccupancyGrid covering_grid(const std::vector<LaserFrame>& frames,
+                            const std::vector<FrameTransform>& tf, const OccupancyGridConfig& cfg) {
   const double max_range = cfg.max_range;
   const double max_range2 = max_range * max_range;
-
-  // Bounds: laser origins and endpoints truncated to max_range.
   Vec2 lo = Vec2::Constant(1e300), hi = Vec2::Constant(-1e300);
   auto extend = [&](const Vec2& p) {
     lo = lo.cwiseMin(p);
@@ -197,8 +190,27 @@ OccupancyGrid build_occupancy_grid(const std::vector<LaserFrame>& frames,
         fmt::format("occupancy grid: the data spans {:.6g} x {:.6g} m, too large for "
                     "resolution {} m (check the poses)",
                     wx * res, wy * res, res));
-  OccupancyGrid grid(ox, oy, res, static_cast<int>(wx), static_cast<int>(wy),
-                     cfg.occupied_threshold, cfg.free_threshold);
+  return OccupancyGrid(ox, oy, res, static_cast<int>(wx), static_cast<int>(wy),
+                       cfg.occupied_threshold, cfg.free_threshold);
+}
+
+}  // namespace
+
+OccupancyGrid build_occupancy_grid(const std::vector<LaserFrame>& frames,
+                                   const core::Trajectory& poses, const OccupancyGridConfig& cfg) {
+  validate(cfg);
+  if (frames.size() != poses.size())
+    throw core::Error("occupancy grid: " + std::to_string(frames.size()) + " laser frames but " +
+                      std::to_string(poses.size()) + " poses");
+  std::vector<FrameTransform> tf(frames.size());
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    const core::Pose2& p = poses[i].pose;
+    tf[i] = {std::cos(p.theta), std::sin(p.theta), p.x, p.y};
+  }
+  const double max_range = cfg.max_range;
+  const double max_range2 = max_range * max_range;
+  OccupancyGrid grid = covering_grid(frames, tf, cfg);
+  const double ox = grid.origin_x(), oy = grid.origin_y(), res = grid.resolution();
   const int w = grid.width(), h = grid.height();
 
   std::vector<float>& lo_odds = grid.log_odds_data();
