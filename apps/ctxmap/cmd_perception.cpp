@@ -55,14 +55,16 @@ void register_perception(CLI::App& app) {
          "--run", args->run,
          "run directory (reads poses.csv and, when there, gm_points.csv; writes the stage's files)")
       ->required();
-  seg->add_option("--config", args->config, "pipeline configuration (section perception)");
+  seg->add_option("--config", args->config,
+                  "pipeline configuration (sections perception and eval.tolerance_m)");
   seg->add_flag("--oracle-poses", args->oracle_poses, "use the recording's ground-truth poses");
   seg->callback([args] {
     const pipeline::PipelineConfig config =
         args->config.empty() ? pipeline::PipelineConfig{} : pipeline::load_config(args->config);
     const io::Recording rec = io::Recording::open(args->recording);
     const auto poses = frame_poses(rec, args->run, args->oracle_poses);
-    const auto s = pipeline::run_segment_stage(rec, poses, config.perception, args->run);
+    const auto s = pipeline::run_segment_stage(rec, poses, config.perception, args->run,
+                                               config.eval.tolerance_m);
     std::cout << fmt::format("segment: {} keyframes, {} masks, {} observations, {:.1f} s\n",
                              s.keyframes, s.masks, s.observations, s.wall_s);
     if (s.mask_quality)

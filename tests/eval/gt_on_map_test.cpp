@@ -10,6 +10,9 @@
 namespace ctxmap::eval {
 namespace {
 
+// The pipeline's eval.tolerance_m default, which these cases were written against.
+constexpr double kTolerance = 0.10;
+
 core::Trajectory stamped(const std::vector<core::Pose2>& poses) {
   core::Trajectory t;
   for (std::size_t i = 0; i < poses.size(); ++i)
@@ -65,7 +68,7 @@ TEST(GroundTruthLabels, EdgeInsideToleranceAndBeyond) {
   gt.objects = {square(7, "pallet", 0, 0, 1, 1)};
   // Inside; on the edge x = 1; 5 cm outside (within 0.10 m); 20 cm outside; far away.
   const std::vector<core::Vec2> pts = {{0.5, 0.5}, {1.0, 0.5}, {1.05, 0.5}, {1.2, 0.5}, {5, 5}};
-  const auto labels = ground_truth_labels(pts, gt, core::Pose2{});
+  const auto labels = ground_truth_labels(pts, gt, core::Pose2{}, kTolerance);
   ASSERT_EQ(labels.size(), pts.size());
   for (int i = 0; i < 3; ++i) {
     EXPECT_FALSE(labels[i].void_point) << i;
@@ -87,7 +90,7 @@ TEST(GroundTruthLabels, FootprintsAreBroughtIntoTheMapFrame) {
   gt.objects = {square(1, "rack", 0, 0, 1, 1, core::Movability::kImmovable)};
   // World (0.5, 0.5) rotated by 90 degrees is (-0.5, 0.5), then shifted by (10, 0).
   const core::Pose2 m{10, 0, std::numbers::pi / 2};
-  const auto labels = ground_truth_labels({{9.5, 0.5}, {0.5, 0.5}}, gt, m);
+  const auto labels = ground_truth_labels({{9.5, 0.5}, {0.5, 0.5}}, gt, m, kTolerance);
   EXPECT_EQ(labels[0].instance, 1);
   EXPECT_TRUE(labels[1].void_point);
 }
@@ -104,7 +107,7 @@ TEST(GroundTruthLabels, OverlapsGoToTheDeepestOrNearestObject) {
       {11.08, 0.5},  // 0.08 outside 3, 0.02 outside 4 -> 4
       {10.5, 0.5},   // inside 3 beats 0.6 outside 4
   };
-  const auto labels = ground_truth_labels(pts, gt, core::Pose2{});
+  const auto labels = ground_truth_labels(pts, gt, core::Pose2{}, kTolerance);
   EXPECT_EQ(labels[0].instance, 1);
   EXPECT_EQ(labels[1].instance, 2);
   EXPECT_EQ(labels[2].instance, 3);
@@ -153,7 +156,7 @@ TEST(GroundTruthLabels, ObjectsWithoutFootprintUseTheirBox) {
   o.box_size = {2, 1, 1};
   o.box_yaw = std::numbers::pi / 2;  // 1 m along x, 2 m along y
   gt.objects = {o};
-  const auto labels = ground_truth_labels({{5.4, 5.9}, {5.9, 5.0}}, gt, core::Pose2{});
+  const auto labels = ground_truth_labels({{5.4, 5.9}, {5.9, 5.0}}, gt, core::Pose2{}, kTolerance);
   EXPECT_EQ(labels[0].instance, 9);
   EXPECT_TRUE(labels[1].void_point);
 }
@@ -167,7 +170,7 @@ TEST(GroundTruthLabels, ManyPointsAndObjectsMatchTheBruteForceRule) {
   std::vector<core::Vec2> pts;
   for (int i = 0; i < 20000; ++i)
     pts.push_back({0.0031 + (i % 200) * 0.1517, 0.0047 + (i / 200) * 0.1517});
-  const auto labels = ground_truth_labels(pts, gt, core::Pose2{});
+  const auto labels = ground_truth_labels(pts, gt, core::Pose2{}, kTolerance);
   for (std::size_t i = 0; i < pts.size(); ++i) {
     int expected = 0;
     for (const auto& o : gt.objects) {

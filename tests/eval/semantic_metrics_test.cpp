@@ -295,5 +295,26 @@ TEST(SemanticMetrics, UnlabeledMatchesNothingAndSizesMustAgree) {
   EXPECT_EQ(empty.valid_points, 0);
 }
 
+// An object is wrong when its name is neither its points' majority true class nor an alias of it;
+// objects mostly on void are not judged. The truth drawn as points keeps the predicted positions.
+TEST(WrongInstances, NameAgainstTheMajorityTrueClass) {
+  Map m;
+  m.object(1, "pallet", Movability::kMovable, {"skid"});
+  m.object(2, "rack", Movability::kImmovable);
+  m.add({"Pallet", 1, Movability::kMovable, 1}, 3);  // right
+  m.add({"skid", 2, Movability::kMovable, 1}, 2);    // an alias: right
+  m.add({"box", 3, Movability::kMovable, 2}, 2);     // wrong
+  m.add({"box", 3, Movability::kMovable, 1}, 1);
+  m.add({"box", 4, Movability::kMovable, 0}, 2);  // on void: not judged
+  EXPECT_EQ(wrong_instances(m.predicted, m.truth, m.objects), (std::set<int>{3}));
+  const auto drawn = truth_as_points(m.predicted, m.truth);
+  ASSERT_EQ(drawn.size(), m.predicted.size());
+  EXPECT_EQ(drawn[5].p, m.predicted[5].p);
+  EXPECT_EQ(drawn[5].class_name, "rack");
+  EXPECT_EQ(drawn[5].instance, 2);
+  EXPECT_EQ(drawn.back().instance, 0);
+  EXPECT_EQ(drawn.back().class_name, fusion::kUnlabeled);
+}
+
 }  // namespace
 }  // namespace ctxmap::eval

@@ -14,6 +14,14 @@ SemanticPoint at(double x, double y, int instance = 0, const char* cls = kUnlabe
   return p;
 }
 
+// The pipeline's object-size limit (association's default 1.5 x 4 m).
+GrowConfig grow_config() {
+  GrowConfig c;
+  c.max_width = 1.5;
+  c.max_length = 4.0;
+  return c;
+}
+
 // A box's front (labelled) and its unseen side (unlabeled, 10 cm steps) join; a wall the box
 // stands against would make it 6 m long and stays; a group between two objects, one beside an
 // unknown cluster only, and one 30 cm away stay unlabeled.
@@ -29,7 +37,7 @@ TEST(Grow, UnseenFacesJoinTheirObjectWallsDoNot) {
   pts.push_back(at(20.4, 0.0));  // 84: beside unknown
   pts.push_back(at(10.0, 0.3));  // 85: 30 cm off box 2
   std::vector<SemanticPoint> grown = pts;
-  const std::size_t joined = grow_into_unlabeled(grown, GrowConfig{});
+  const std::size_t joined = grow_into_unlabeled(grown, grow_config());
   EXPECT_EQ(joined, 4u);
   for (int i = 6; i <= 9; ++i) {
     EXPECT_EQ(grown[i].instance, 1) << i;
@@ -39,8 +47,8 @@ TEST(Grow, UnseenFacesJoinTheirObjectWallsDoNot) {
   for (int i : {10, 40, 70, 79, 84, 85}) EXPECT_EQ(grown[i].instance, 0) << i;
   // A wall stub (0.8 m) keeps the box object-sized and joins too: the price of the rule.
   std::vector<SemanticPoint> stub(pts.begin(), pts.begin() + 19);
-  EXPECT_EQ(grow_into_unlabeled(stub, GrowConfig{}), 4u + 9u);
-  GrowConfig off;
+  EXPECT_EQ(grow_into_unlabeled(stub, grow_config()), 4u + 9u);
+  GrowConfig off = grow_config();
   off.gap = 0.0;
   std::vector<SemanticPoint> untouched = pts;
   EXPECT_EQ(grow_into_unlabeled(untouched, off), 0u);

@@ -2,47 +2,71 @@
 
 #include <gtest/gtest.h>
 
-#include "ctxmap/association/observation.hpp"
+#include <filesystem>
+#include <string>
+
+#include "ctxmap/core/config_fields.hpp"
+#include "ctxmap/core/error.hpp"
+#include "ctxmap/pipeline/eval_stage.hpp"
 
 namespace ctxmap::pipeline {
 namespace {
 
-fusion::ObjectLabel object(int instance, std::string cls, std::vector<std::int64_t> cells) {
-  fusion::ObjectLabel o;
-  o.instance = instance;
-  o.class_name = std::move(cls);
-  o.views = 1;
-  o.footprint = std::move(cells);
-  return o;
+// read_yaml's error for the document, or a failure when it reads fine.
+template <class T>
+std::string yaml_error(const std::string& text) {
+  T config;
+  try {
+    core::read_yaml(YAML::Load(text), config, "cfg.yaml");
+  } catch (const core::Error& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "accepted: " << text;
+  return {};
 }
 
-// Pieces of one mask join when named alike, and only then: a pallet's two stringers are one
-// pallet, the pallet jack under it and the wall the mask bled onto stay apart.
-TEST(MergePieces, JoinsPiecesOfOneMaskNamedAlike) {
-  using association::cell_key;
-  const std::vector<fusion::ObjectLabel> objects = {
-      object(1, "pallet", {cell_key(0, 0)}),      object(2, "Pallet", {cell_key(5, 0)}),
-      object(3, "pallet jack", {cell_key(0, 2)}), object(4, "unknown", {cell_key(9, 9)}),
-      object(5, "unknown", {cell_key(9, 8)}),     object(6, "pallet", {cell_key(40, 0)}),
-      object(7, "pallet", {cell_key(6, 0)})};
-  const std::vector<std::vector<std::pair<int, int>>> masks_of = {
-      {{10, 1}},               // 1: a piece of frame 10's mask 1
-      {{10, 1}, {20, 3}},      // 2: pieces of it and of frame 20's mask 3
-      {{10, 1}},               // 3: another name
-      {{10, 1}},               // 4, 5: unknown names nothing
-      {{10, 1}},          {},  // 6: alike, but shares no mask
-      {{20, 3}}};              // 7: joins 2 through frame 20, hence 1 as well
-  const auto merged = merge_pieces(objects, masks_of);
-  ASSERT_EQ(merged.size(), 5u);
-  EXPECT_EQ(merged[0].instance, 1);
-  EXPECT_EQ(merged[0].views, 3);
-  EXPECT_EQ(merged[0].footprint,
-            (association::Footprint{cell_key(0, 0), cell_key(5, 0), cell_key(6, 0)}));
-  EXPECT_EQ(merged[1].instance, 3);
-  EXPECT_EQ(merged[2].instance, 4);
-  EXPECT_EQ(merged[3].instance, 5);
-  EXPECT_EQ(merged[4].instance, 6);
-  EXPECT_EQ(merge_pieces(objects, {}).size(), objects.size());
+TEST(FusionStageConfig, BadValuesNameFileLineAndKey) {
+  for (const auto& [text, where] : std::vector<std::pair<std::string, std::string>>{
+           {"fill_hull: true\ntolerance_cells: -1\n", "cfg.yaml:2: tolerance_cells:"},
+           {"merge_alike_cells: -2\n", "cfg.yaml:1: merge_alike_cells:"},
+           {"grow_gap: -0.1\n", "cfg.yaml:1: grow_gap:"}}) {
+    const std::string what = yaml_error<FusionStageConfig>(text);
+    EXPECT_NE(what.find(where), std::string::npos) << what;
+  }
+  // The object-size limit and the truth tolerance are no keys of fusion's (one knob each).
+  for (const char* gone :
+       {"grow_max_width: 1\n", "grow_max_length: 1\n", "oracle_tolerance_m: 1\n"})
+    EXPECT_FALSE(yaml_error<FusionStageConfig>(gone).empty());
+  FusionStageConfig ok;
+  core::read_yaml(YAML::Load("merge_alike_cells: -1\ngrow_gap: 0\n"), ok, "cfg.yaml");
+  EXPECT_EQ(ok.grow.gap, 0.0);
+}
+
+TEST(EvalStageConfig, NegativeToleranceNamesFileLineAndKey) {
+  const std::string what = yaml_error<EvalStageConfig>("tolerance_m: -0.01\n");
+  EXPECT_NE(what.find("cfg.yaml:1: tolerance_m:"), std::string::npos) << what;
+}
+
+// A config built in code fails at the stage's start the same way, before any file is read.
+TEST(FuseStage, ValidatesItsConfigFirst) {
+  FusionStageConfig bad;
+  bad.tolerance_cells = -3;
+  const std::filesystem::path nowhere = "/nonexistent/ctxmap-run";
+  try {
+    run_fuse_stage(bad, association::ClusteringConfig{}, 0.1, nowhere);
+    ADD_FAILURE() << "no error";
+  } catch (const core::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("fusion.tolerance_cells"), std::string::npos) << e.what();
+  }
+  association::ClusteringConfig clustering;
+  clustering.max_object_width = -1.0;
+  try {
+    run_fuse_stage(FusionStageConfig{}, clustering, 0.1, nowhere);
+    ADD_FAILURE() << "no error";
+  } catch (const core::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("association.max_object_width"), std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <map>
 
 #include "ctxmap/perception/laser_points.hpp"
+#include "ctxmap/pipeline/eval_stage.hpp"
 #include "demo_recording.hpp"
 #include "true_trajectory.hpp"
 
@@ -29,7 +30,8 @@ TEST(LabelMapPoints, AgreeWithTheObjectEachBeamHit) {
     }
   }
   ASSERT_GT(points.size(), 1000u);
-  const auto labels = label_map_points(rec, ctxmap::testing::true_trajectory(rec), points);
+  const auto labels = label_map_points(rec, ctxmap::testing::true_trajectory(rec), points,
+                                       EvalStageConfig{}.tolerance_m);
   std::map<int, std::pair<int, int>> per_object;  // the beam's object -> (agreeing, all)
   for (std::size_t i = 0; i < points.size(); ++i) {
     auto& [agree, all] = per_object[hit[i]];

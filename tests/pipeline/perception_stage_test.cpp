@@ -4,13 +4,17 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <numbers>
 #include <random>
 #include <set>
 
+#include "ctxmap/association/observation_io.hpp"
 #include "ctxmap/perception/mask_io.hpp"
+#include "ctxmap/pipeline/eval_stage.hpp"
 #include "ctxmap/pipeline/ground_truth.hpp"
 #include "ctxmap/pipeline/slam_stage.hpp"
 #include "ctxmap/slam/input.hpp"
@@ -21,6 +25,8 @@ namespace ctxmap::pipeline {
 namespace {
 
 namespace fs = std::filesystem;
+
+constexpr double kTolerance = EvalStageConfig{}.tolerance_m;
 
 // A fresh run directory holding the SLAM stage's artifacts made from the true poses, as
 // `ctxmap slam --oracle` leaves them (map points, occupancy grid).
@@ -35,6 +41,37 @@ fs::path oracle_slam_run(const io::Recording& rec, const core::Trajectory& poses
   return run;
 }
 
+// What the keyframe rule allows along the recorded route (frames with an image): every keyframe
+// after the first moved min_translation or turned min_rotation_deg since the one before, so there
+// are at most 1 + route / min_translation + turning / min_rotation_deg; and the frame before each
+// keyframe had moved less than min_translation, so consecutive keyframes lie less than
+// min_translation plus one frame step apart and reaching the frame farthest from the first takes
+// at least reach / (min_translation + step) of them.
+std::pair<double, double> keyframe_bounds(const io::Recording& rec, const core::Trajectory& poses,
+                                          const perception::KeyframeConfig& kc) {
+  double route = 0.0, turned_deg = 0.0, step = 0.0, reach = 0.0;
+  const core::Pose2* first = nullptr;
+  const core::Pose2* prev = nullptr;
+  for (std::size_t f = 0; f < rec.frames().size(); ++f) {
+    if (rec.frames()[f].image.empty()) continue;
+    const core::Pose2& pose = poses[f].pose;
+    if (prev) {
+      const double d = (pose.translation() - prev->translation()).norm();
+      route += d;
+      step = std::max(step, d);
+      turned_deg +=
+          std::abs(core::normalize_angle(pose.theta - prev->theta)) * 180.0 / std::numbers::pi;
+      reach = std::max(reach, (pose.translation() - first->translation()).norm());
+    } else {
+      first = &pose;
+    }
+    prev = &pose;
+  }
+  constexpr double kSlack = 1e-6;  // select_keyframes counts a frame on the threshold
+  return {reach / (kc.min_translation + step), 1.0 + route / (kc.min_translation - kSlack) +
+                                                   turned_deg / (kc.min_rotation_deg - kSlack)};
+}
+
 TEST(PerceptionStage, OracleMasksAndPosesGivePureClusters) {
   const io::Recording rec = io::Recording::open(ctxmap::testing::demo_recording());
   const core::Trajectory poses = ctxmap::testing::true_trajectory(rec);
@@ -42,15 +79,16 @@ TEST(PerceptionStage, OracleMasksAndPosesGivePureClusters) {
   pc.segmentation.backend = "oracle";
   std::random_device rd;
   const fs::path run = fs::temp_directory_path() / ("ctxmap-perception-" + std::to_string(rd()));
-  const SegmentStageSummary s = run_segment_stage(rec, poses, pc, run);
-  EXPECT_GE(s.keyframes, 60);
-  EXPECT_LE(s.keyframes, 100);
+  const SegmentStageSummary s = run_segment_stage(rec, poses, pc, run, kTolerance);
+  const auto [fewest, most] = keyframe_bounds(rec, poses, pc.keyframes);
+  EXPECT_GE(s.keyframes, fewest);
+  EXPECT_LE(s.keyframes, most);
   ASSERT_TRUE(s.mask_quality.has_value());
   EXPECT_DOUBLE_EQ(*s.mask_quality, 1.0);
   EXPECT_GE(*s.correspondence_after, *s.correspondence_before);
   for (const char* f : {"keyframes.csv", "observations.json", "perception_metrics.json"})
     EXPECT_TRUE(fs::exists(run / f)) << f;
-  const auto observations = read_observations(run / "observations.json");
+  const auto observations = association::read_observations(run / "observations.json");
   EXPECT_EQ(static_cast<int>(observations.size()), s.observations);
   const auto first_masks = perception::read_frame_masks(run / "masks" / "000000.json");
   EXPECT_FALSE(first_masks.masks.empty());
@@ -93,9 +131,10 @@ TEST(PerceptionStage, MapPointsAddObservationsKeepClustersPure) {
     PerceptionConfig pc;
     pc.segmentation.backend = "oracle";
     pc.map_points = map_points;
-    run_segment_stage(rec, poses, pc, run);
+    run_segment_stage(rec, poses, pc, run, kTolerance);
     std::size_t n = 0;
-    for (const auto& o : read_observations(run / "observations.json")) n += o.points.size();
+    for (const auto& o : association::read_observations(run / "observations.json"))
+      n += o.points.size();
     return std::pair(n, *run_cluster_stage(AssociationConfig{}, run).metrics);
   };
   const auto [scan_only, scan_metrics] = points_and_metrics(false);
@@ -120,12 +159,13 @@ TEST(PerceptionStage, PointsBehindAMasksObjectDoNotJoinIt) {
     PerceptionConfig pc;
     pc.behind_object_margin = margin;
     pc.split_masks = "off";  // pieces would put the wall points into observations of their own
-    run_segment_stage(rec, poses, pc, run);
+    run_segment_stage(rec, poses, pc, run, kTolerance);
     std::vector<core::Vec2> points;
-    for (const auto& o : read_observations(run / "observations.json"))
+    for (const auto& o : association::read_observations(run / "observations.json"))
       points.insert(points.end(), o.points.begin(), o.points.end());
     std::size_t walls = 0;
-    for (const auto& l : label_map_points(rec, poses, points)) walls += l.void_point ? 1 : 0;
+    for (const auto& l : label_map_points(rec, poses, points, kTolerance))
+      walls += l.void_point ? 1 : 0;
     return std::pair(walls, points.size() - walls);
   };
   const auto [walls_before, objects_before] = void_and_object_points(0.0);
@@ -147,11 +187,11 @@ TEST(PerceptionStage, MasksWhosePointsFallApartArePieces) {
   auto mixed_observations = [&](bool split) {
     PerceptionConfig pc;
     pc.split_masks = split ? "on" : "off";
-    run_segment_stage(rec, poses, pc, run);
-    const auto obs = read_observations(run / "observations.json");
+    run_segment_stage(rec, poses, pc, run, kTolerance);
+    const auto obs = association::read_observations(run / "observations.json");
     std::vector<core::Vec2> points;  // all at once: labelling reads every scan's beam ids
     for (const auto& o : obs) points.insert(points.end(), o.points.begin(), o.points.end());
-    const auto labels = label_map_points(rec, poses, points);
+    const auto labels = label_map_points(rec, poses, points, kTolerance);
     int mixed = 0;
     std::size_t next = 0;
     for (const auto& o : obs) {
@@ -194,49 +234,36 @@ TEST(PerceptionStage, MasksWhosePointsFallApartArePieces) {
   fs::remove_all(run);
 }
 
-TEST(PerceptionStage, MalformedObservationsNameTheFile) {
-  std::random_device rd;
-  const fs::path run = fs::temp_directory_path() / ("ctxmap-obs-" + std::to_string(rd()));
-  fs::create_directories(run);
-  std::ofstream(run / "observations.json")
-      << "{\"format\": \"ctxmap-observations\", \"format_version\": 1, "
-         "\"observations\": [{\"id\": 0}]}";
+// Both stages check their config before reading anything: a struct built in code fails as a file
+// would, naming the key.
+TEST(PerceptionStage, StagesValidateTheirConfigFirst) {
+  const fs::path nowhere = "/nonexistent/ctxmap-run";
+  AssociationConfig ac;
+  ac.clustering.resolution = 0.0;
   try {
-    read_observations(run / "observations.json");
+    run_cluster_stage(ac, nowhere);
     ADD_FAILURE() << "no error";
   } catch (const core::Error& e) {
-    EXPECT_NE(std::string(e.what()).find("observations.json"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("observations[0]"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("association.resolution"), std::string::npos) << e.what();
   }
-  fs::remove_all(run);
-}
-
-TEST(PerceptionStage, ObservationPiecesRoundTripAndBadColumnsAreNamed) {
-  std::random_device rd;
-  const fs::path run = fs::temp_directory_path() / ("ctxmap-obs-" + std::to_string(rd()));
-  fs::create_directories(run);
-  association::Observation whole, piece;
-  whole.points = {{1.0, 2.0}};
-  piece.id = 1;
-  piece.columns = {40, 90};
-  piece.points = {{3.0, 4.0}};
-  write_observations(run / "observations.json", {whole, piece});
-  const auto back = read_observations(run / "observations.json");
-  ASSERT_EQ(back.size(), 2u);
-  EXPECT_EQ(back[0].columns, (std::array<int, 2>{-1, -1}));
-  EXPECT_EQ(back[1].columns, (std::array<int, 2>{40, 90}));
-  std::ofstream(run / "observations.json")
-      << "{\"format\": \"ctxmap-observations\", \"format_version\": 3, \"observations\": "
-         "[{\"id\": 0, \"frame\": 0, \"mask\": 0, \"gt_instance\": -1, \"columns\": [9, 3], "
-         "\"points\": []}]}";
+  const io::Recording rec = io::Recording::open(ctxmap::testing::demo_recording());
+  PerceptionConfig pc;
+  pc.split_keep = 1.5;
   try {
-    read_observations(run / "observations.json");
+    run_segment_stage(rec, ctxmap::testing::true_trajectory(rec), pc, nowhere, kTolerance);
     ADD_FAILURE() << "no error";
   } catch (const core::Error& e) {
-    EXPECT_NE(std::string(e.what()).find("columns"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("observations[0]"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("perception.split_keep"), std::string::npos) << e.what();
   }
-  fs::remove_all(run);
+  try {
+    core::read_yaml(YAML::Load("map_points: true\nsegmentation:\n  graph_scale: 3\n"), pc,
+                    "cfg.yaml");
+    ADD_FAILURE() << "no error";
+  } catch (const core::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("cfg.yaml:3: segmentation.graph_scale:"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace

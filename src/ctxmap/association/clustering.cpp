@@ -264,4 +264,14 @@ std::vector<Cluster> oracle_clusters(const std::vector<Observation>& observation
   return build_clusters(observations, std::move(groups));
 }
 
+std::vector<Cluster> oracle_clusters(std::vector<Observation>& observations,
+                                     const ClusteringConfig& config) {
+  for (auto& o : observations) {
+    o.points =
+        drop_stray_points(o.points, config.stray_gap, config.stray_keep, config.max_object_length);
+    o.footprint = make_footprint(o.points, config.resolution, config.dilation_cells);
+  }
+  return oracle_clusters(observations, config.min_points);
+}
+
 }  // namespace ctxmap::association

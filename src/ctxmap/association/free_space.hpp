@@ -6,6 +6,10 @@
 
 #include "ctxmap/core/geometry.hpp"
 
+namespace ctxmap::io {
+struct MapServerMap;
+}
+
 namespace ctxmap::association {
 
 // A grid over the map frame (the occupancy grid's free cells). Row 0 is the lowest y.
@@ -19,5 +23,9 @@ struct FreeSpaceGrid {
   // Unknown and out-of-grid positions are not free.
   bool is_free(const core::Vec2& p) const;
 };
+
+// The free cells of an occupancy grid as map_server reads it (free_thresh, negate); the image's top
+// row is the grid's highest y.
+FreeSpaceGrid free_space_of(const io::MapServerMap& map);
 
 }  // namespace ctxmap::association

@@ -6,6 +6,7 @@
 #include <limits>
 #include <unordered_map>
 
+#include "ctxmap/association/observation.hpp"
 #include "ctxmap/core/error.hpp"
 #include "ctxmap/eval/trajectory_metrics.hpp"
 
@@ -78,22 +79,10 @@ std::vector<core::Vec2> world_outline(const io::GtObject& o) {
   return {box.apply({-hx, -hy}), box.apply({hx, -hy}), box.apply({hx, hy}), box.apply({-hx, hy})};
 }
 
-std::int64_t key(std::int64_t cx, std::int64_t cy) {
-  return (cx << 32) ^ (cy & 0xffffffff);
-}
-
-}  // namespace
-
-std::vector<GtPointLabel> ground_truth_labels(const std::vector<core::Vec2>& map_points,
-                                              const io::GroundTruth& gt,
-                                              const core::Pose2& map_from_world, double tolerance_m,
-                                              const std::vector<BeamHit>& hits,
-                                              double hit_radius_m) {
-  if (!(tolerance_m >= 0.0)) throw core::Error("ground truth on the map: negative tolerance");
-  if (!hits.empty() && !(hit_radius_m > 0.0))
-    throw core::Error("ground truth on the map: beam hit radius must be positive");
+// The objects' outlines in the map frame, with bounding boxes grown by the tolerance.
+std::vector<Shape> map_shapes(const io::GroundTruth& gt, const core::Pose2& map_from_world,
+                              double tolerance_m) {
   std::vector<Shape> shapes;
-  double largest = 0.0;
   for (const auto& o : gt.objects) {
     Shape s;
     s.object = &o;
@@ -106,85 +95,127 @@ std::vector<GtPointLabel> ground_truth_labels(const std::vector<core::Vec2>& map
     }
     s.lo.array() -= tolerance_m;
     s.hi.array() += tolerance_m;
-    largest = std::max(largest, (s.hi - s.lo).maxCoeff());
     shapes.push_back(std::move(s));
   }
+  return shapes;
+}
 
-  // Uniform grid over the objects' boxes: a point tests only the few objects near it. Cells grow
-  // with the largest object so that a long rack does not fill thousands of cells.
-  const double cell = std::max(1.0, largest / 8.0);
-  std::unordered_map<std::int64_t, std::vector<int>> grid;
-  for (std::size_t k = 0; k < shapes.size(); ++k) {
-    const auto x0 = static_cast<std::int64_t>(std::floor(shapes[k].lo.x() / cell));
-    const auto x1 = static_cast<std::int64_t>(std::floor(shapes[k].hi.x() / cell));
-    const auto y0 = static_cast<std::int64_t>(std::floor(shapes[k].lo.y() / cell));
-    const auto y1 = static_cast<std::int64_t>(std::floor(shapes[k].hi.y() / cell));
-    for (auto cx = x0; cx <= x1; ++cx)
-      for (auto cy = y0; cy <= y1; ++cy) grid[key(cx, cy)].push_back(static_cast<int>(k));
-  }
+int cell_of(double v, double cell) {
+  return static_cast<int>(std::floor(v / cell));
+}
 
-  // Beam endpoints in the map frame, bucketed by hit_radius_m: a point looks at the 3 x 3 cells
-  // around its own.
-  std::unordered_map<std::int64_t, std::vector<std::size_t>> hit_grid;
-  std::vector<core::Vec2> hit_map(hits.size());
-  const auto hit_cell = [&](const core::Vec2& q) {
-    return std::pair{static_cast<std::int64_t>(std::floor(q.x() / hit_radius_m)),
-                     static_cast<std::int64_t>(std::floor(q.y() / hit_radius_m))};
-  };
-  for (std::size_t h = 0; h < hits.size(); ++h) {
-    hit_map[h] = map_from_world.apply(hits[h].p_world);
-    if (!hit_map[h].allFinite()) continue;
-    const auto [cx, cy] = hit_cell(hit_map[h]);
-    hit_grid[key(cx, cy)].push_back(h);
+// Uniform grid over the objects' boxes: a point tests only the few objects near it. Cells grow
+// with the largest object so that a long rack does not fill thousands of cells.
+struct ShapeGrid {
+  double cell = 1.0;
+  std::unordered_map<std::int64_t, std::vector<int>> shapes;
+
+  explicit ShapeGrid(const std::vector<Shape>& all) {
+    double largest = 0.0;
+    for (const auto& s : all) largest = std::max(largest, (s.hi - s.lo).maxCoeff());
+    cell = std::max(1.0, largest / 8.0);
+    for (std::size_t k = 0; k < all.size(); ++k)
+      for (int cx = cell_of(all[k].lo.x(), cell); cx <= cell_of(all[k].hi.x(), cell); ++cx)
+        for (int cy = cell_of(all[k].lo.y(), cell); cy <= cell_of(all[k].hi.y(), cell); ++cy)
+          shapes[association::cell_key(cx, cy)].push_back(static_cast<int>(k));
   }
-  const auto hits_near = [&](const core::Vec2& p, int instance) {
+  const std::vector<int>* near(const core::Vec2& p) const {
+    const auto it = shapes.find(association::cell_key(cell_of(p.x(), cell), cell_of(p.y(), cell)));
+    return it == shapes.end() ? nullptr : &it->second;
+  }
+};
+
+// Beam endpoints in the map frame, bucketed by the hit radius: a point looks at the 3 x 3 cells
+// around its own.
+class HitIndex {
+ public:
+  HitIndex(const std::vector<BeamHit>& hits, const core::Pose2& map_from_world, double radius)
+      : hits_(hits), radius_(radius), map_(hits.size()) {
+    for (std::size_t h = 0; h < hits.size(); ++h) {
+      map_[h] = map_from_world.apply(hits[h].p_world);
+      if (!map_[h].allFinite()) continue;
+      grid_[key(map_[h], 0, 0)].push_back(h);
+    }
+  }
+  bool empty() const { return grid_.empty(); }
+  // Hits on `instance` within the radius of p.
+  int count_near(const core::Vec2& p, int instance) const {
     int n = 0;
-    const auto [cx, cy] = hit_cell(p);
-    for (std::int64_t dx = -1; dx <= 1; ++dx)
-      for (std::int64_t dy = -1; dy <= 1; ++dy) {
-        const auto it = hit_grid.find(key(cx + dx, cy + dy));
-        if (it == hit_grid.end()) continue;
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy) {
+        const auto it = grid_.find(key(p, dx, dy));
+        if (it == grid_.end()) continue;
         for (std::size_t h : it->second)
-          if (hits[h].instance == instance && (hit_map[h] - p).norm() <= hit_radius_m) ++n;
+          if (hits_[h].instance == instance && (map_[h] - p).norm() <= radius_) ++n;
       }
     return n;
-  };
+  }
 
+ private:
+  std::int64_t key(const core::Vec2& q, int dx, int dy) const {
+    return association::cell_key(cell_of(q.x(), radius_) + dx, cell_of(q.y(), radius_) + dy);
+  }
+  const std::vector<BeamHit>& hits_;
+  double radius_;
+  std::vector<core::Vec2> map_;
+  std::unordered_map<std::int64_t, std::vector<std::size_t>> grid_;
+};
+
+// The shape p belongs to among `near`, or null: the deepest inside (nearest outside, within the
+// tolerance; exact ties: the lower id), unless beam hits near p favour another candidate.
+const Shape* owner_of(const core::Vec2& p, const std::vector<int>& near,
+                      const std::vector<Shape>& shapes, double tolerance_m, const HitIndex& hits,
+                      std::vector<const Shape*>& candidates) {
+  const Shape* best = nullptr;
+  double best_d = std::numeric_limits<double>::infinity();
+  candidates.clear();
+  for (int k : near) {
+    const Shape& s = shapes[static_cast<std::size_t>(k)];
+    if ((p.array() < s.lo.array()).any() || (p.array() > s.hi.array()).any()) continue;
+    const double d = signed_distance(p, s.polygon);
+    if (d > tolerance_m) continue;
+    candidates.push_back(&s);
+    if (d < best_d || (d == best_d && best && s.object->id < best->object->id)) {
+      best = &s;
+      best_d = d;
+    }
+  }
+  if (!best || candidates.size() < 2 || hits.empty()) return best;
+  const Shape* geometric = best;
+  int most = 0;
+  for (const Shape* s : candidates) {
+    const int n = hits.count_near(p, s->object->id);
+    // On a tie the geometric choice stands.
+    if (n > most || (n == most && n > 0 && s == geometric)) {
+      most = n;
+      best = s;
+    }
+  }
+  return best;
+}
+
+}  // namespace
+
+std::vector<GtPointLabel> ground_truth_labels(const std::vector<core::Vec2>& map_points,
+                                              const io::GroundTruth& gt,
+                                              const core::Pose2& map_from_world, double tolerance_m,
+                                              const std::vector<BeamHit>& hits,
+                                              double hit_radius_m) {
+  if (!(tolerance_m >= 0.0)) throw core::Error("ground truth on the map: negative tolerance");
+  if (!hits.empty() && !(hit_radius_m > 0.0))
+    throw core::Error("ground truth on the map: beam hit radius must be positive");
+  const std::vector<Shape> shapes = map_shapes(gt, map_from_world, tolerance_m);
+  const ShapeGrid grid(shapes);
+  const HitIndex hit_index(hits, map_from_world, hit_radius_m);
   std::vector<const Shape*> candidates;
   std::vector<GtPointLabel> labels(map_points.size());
   for (std::size_t i = 0; i < map_points.size(); ++i) {
     const core::Vec2& p = map_points[i];
     if (!p.allFinite()) continue;
-    const auto it = grid.find(key(static_cast<std::int64_t>(std::floor(p.x() / cell)),
-                                  static_cast<std::int64_t>(std::floor(p.y() / cell))));
-    if (it == grid.end()) continue;
-    const Shape* best = nullptr;
-    double best_d = std::numeric_limits<double>::infinity();
-    candidates.clear();
-    for (int k : it->second) {
-      const Shape& s = shapes[static_cast<std::size_t>(k)];
-      if ((p.array() < s.lo.array()).any() || (p.array() > s.hi.array()).any()) continue;
-      const double d = signed_distance(p, s.polygon);
-      if (d > tolerance_m) continue;
-      candidates.push_back(&s);
-      if (d < best_d || (d == best_d && best && s.object->id < best->object->id)) {
-        best = &s;
-        best_d = d;
-      }
-    }
+    const std::vector<int>* near = grid.near(p);
+    if (!near) continue;
+    const Shape* best = owner_of(p, *near, shapes, tolerance_m, hit_index, candidates);
     if (!best) continue;
-    if (candidates.size() > 1 && !hit_grid.empty()) {
-      const Shape* geometric = best;
-      int most = 0;
-      for (const Shape* s : candidates) {
-        const int n = hits_near(p, s->object->id);
-        // On a tie the geometric choice stands.
-        if (n > most || (n == most && n > 0 && s == geometric)) {
-          most = n;
-          best = s;
-        }
-      }
-    }
     labels[i] = {false, best->object->id, best->object->class_name, best->object->movability};
   }
   return labels;

@@ -34,8 +34,9 @@ core::Pose2 map_from_world(const core::Trajectory& estimate_map,
 //
 // tolerance_m: a laser point lies on an object's surface, i.e. on its footprint's boundary, and
 // SLAM drift, range noise and the footprint's own annotation error put it a few centimetres either
-// side, so points up to tolerance_m outside a footprint still belong to it. 0.10 m covers the demo
-// hall's noise (a few cm) while staying below the gap between neighbouring objects.
+// side, so points up to tolerance_m outside a footprint still belong to it. The pipeline passes
+// eval.tolerance_m (0.10 m covers the demo hall's noise, a few cm, while staying below the gap
+// between neighbouring objects).
 //
 // Overlaps (a pallet on its pallet jack, a load on a forklift's forks, two objects closer than
 // twice the tolerance): where the recording says what the laser hit (`hits`), the candidate object
@@ -53,8 +54,7 @@ struct BeamHit {
 
 std::vector<GtPointLabel> ground_truth_labels(const std::vector<core::Vec2>& map_points,
                                               const io::GroundTruth& gt,
-                                              const core::Pose2& map_from_world,
-                                              double tolerance_m = 0.10,
+                                              const core::Pose2& map_from_world, double tolerance_m,
                                               const std::vector<BeamHit>& hits = {},
                                               double hit_radius_m = 0.05);
 

@@ -15,6 +15,7 @@
 //   as the true class's miss).
 
 #include <nlohmann/json.hpp>
+#include <set>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -78,6 +79,18 @@ struct SemanticMetrics {
 SemanticMetrics evaluate_semantic_map(const std::vector<fusion::SemanticPoint>& predicted,
                                       const std::vector<GtPointLabel>& truth,
                                       const std::vector<io::GtObject>& objects);
+
+// The truth drawn like a prediction (for figures and semantic_map_gt.csv): each point at the
+// predicted point's position with its true class, instance and movability; void points unlabeled.
+std::vector<fusion::SemanticPoint> truth_as_points(
+    const std::vector<fusion::SemanticPoint>& predicted, const std::vector<GtPointLabel>& truth);
+
+// Wrong objects: predicted instances whose class (after normalize_class, or one of the aliases of
+// the true class) is not their points' majority true class; instances mostly on void are not
+// judged.
+std::set<int> wrong_instances(const std::vector<fusion::SemanticPoint>& predicted,
+                              const std::vector<GtPointLabel>& truth,
+                              const std::vector<io::GtObject>& objects);
 
 nlohmann::json to_json(const SemanticMetrics& metrics);
 // Summary table (percent, 2 decimals), then the per-class and the movability tables.

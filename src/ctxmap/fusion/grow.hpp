@@ -10,9 +10,11 @@
 namespace ctxmap::fusion {
 
 struct GrowConfig {
-  double gap = 0.15;        // [m] steps along one surface
-  double max_width = 1.5;   // [m] the largest object, as association's free-space merging
-  double max_length = 4.0;  // [m]
+  double gap = 0.15;  // [m] steps along one surface
+  // [m] the largest object. Not a knob of its own: the pipeline passes association's
+  // max_object_width and max_object_length, the one object-size limit. 0 lets nothing grow.
+  double max_width = 0.0;
+  double max_length = 0.0;
 };
 
 // Each group of unlabeled points (linked by steps up to config.gap) that touches, within gap, the

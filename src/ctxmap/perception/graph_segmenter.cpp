@@ -5,12 +5,13 @@
 #include <cmath>
 #include <cstdint>
 #include <numbers>
-#include <numeric>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/ximgproc/segmentation.hpp>
+#include <optional>
 #include <tuple>
 
 #include "ctxmap/core/error.hpp"
+#include "ctxmap/core/union_find.hpp"
 
 namespace ctxmap::perception {
 
@@ -31,14 +32,6 @@ struct Region {
 double lab_distance(const std::array<double, 3>& a, const std::array<double, 3>& b) {
   return std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
                    (a[2] - b[2]) * (a[2] - b[2]));
-}
-
-int find(std::vector<int>& parent, int i) {
-  while (parent[i] != i) {
-    parent[i] = parent[parent[i]];
-    i = parent[i];
-  }
-  return i;
 }
 
 std::uint64_t edge_key(int a, int b) {
@@ -69,6 +62,178 @@ std::vector<std::pair<std::uint64_t, int>> adjacency(const cv::Mat& labels) {
   return out;
 }
 
+int first_of(std::uint64_t key) {
+  return static_cast<int>(key >> 32);
+}
+int second_of(std::uint64_t key) {
+  return static_cast<int>(key & 0xffffffffu);
+}
+
+// Step 1. The graph pass dominates the cost and works as well on a smaller image: object-sized
+// regions are what the merging builds anyway. Labels come back to full size, so the colour
+// statistics and the masks keep full resolution.
+cv::Mat graph_labels(const cv::Mat& bgr_image, const SegmenterConfig& c) {
+  cv::Mat labels;
+  const double scale = c.graph_scale;
+  const bool shrink = scale < 1.0;
+  cv::Mat input = bgr_image;
+  if (shrink) cv::resize(bgr_image, input, cv::Size(), scale, scale, cv::INTER_AREA);
+  auto gs = cv::ximgproc::segmentation::createGraphSegmentation(
+      c.graph_sigma * scale, static_cast<float>(c.graph_k * scale * scale),
+      std::max(1, static_cast<int>(std::lround(c.graph_min_size * scale * scale))));
+  gs->processImage(input, labels);
+  if (shrink) cv::resize(labels, labels, bgr_image.size(), 0, 0, cv::INTER_NEAREST);
+  return labels;
+}
+
+// The Lab colour sums of the n labels.
+std::vector<Region> lab_regions(const cv::Mat& bgr_image, const cv::Mat& labels, int n) {
+  cv::Mat lab;
+  bgr_image.convertTo(lab, CV_32FC3, 1.0 / 255.0);  // float Lab: L 0..100, not squeezed to 8 bit
+  cv::cvtColor(lab, lab, cv::COLOR_BGR2Lab);
+  std::vector<Region> regions(n);
+  for (int y = 0; y < labels.rows; ++y) {
+    const int* l = labels.ptr<int>(y);
+    const cv::Vec3f* p = lab.ptr<cv::Vec3f>(y);
+    for (int x = 0; x < labels.cols; ++x) {
+      Region& r = regions[l[x]];
+      for (int k = 0; k < 3; ++k) r.sum[k] += p[x][k];
+      r.count += 1;
+    }
+  }
+  return regions;
+}
+
+// Step 2. Greedy merging, most similar pairs first; each set's colour sums gather at its root.
+void merge_regions(const cv::Mat& labels, std::vector<Region>& regions, double max_distance,
+                   core::UnionFind& sets) {
+  std::vector<std::tuple<double, std::uint64_t>> edges;
+  for (const auto& [key, len] : adjacency(labels))
+    edges.emplace_back(lab_distance(regions[first_of(key)].mean(), regions[second_of(key)].mean()),
+                       key);
+  std::sort(edges.begin(), edges.end());
+  for (int pass = 0; pass < kMergePasses; ++pass) {
+    bool merged = false;
+    for (const auto& [d0, key] : edges) {
+      const std::size_t a = sets.find(static_cast<std::size_t>(first_of(key)));
+      const std::size_t b = sets.find(static_cast<std::size_t>(second_of(key)));
+      if (a == b) continue;
+      if (lab_distance(regions[a].mean(), regions[b].mean()) > max_distance) continue;
+      sets.unite(a, b);
+      const std::size_t root = sets.find(a), other = root == a ? b : a;
+      for (int k = 0; k < 3; ++k) regions[root].sum[k] += regions[other].sum[k];
+      regions[root].count += regions[other].count;
+      merged = true;
+    }
+    if (!merged) break;
+  }
+}
+
+// Relabels `labels` to compact final ids (ordered by each set's smallest label) and returns the
+// final regions' colour sums.
+std::vector<Region> compact_labels(cv::Mat& labels, const std::vector<Region>& regions,
+                                   core::UnionFind& sets) {
+  const int n = static_cast<int>(regions.size());
+  std::vector<int> final_id(n, -1), root_id(n, -1);
+  int m = 0;
+  for (int i = 0; i < n; ++i) {
+    const std::size_t r = sets.find(static_cast<std::size_t>(i));
+    if (root_id[r] < 0) root_id[r] = m++;
+    final_id[i] = root_id[r];
+  }
+  for (int y = 0; y < labels.rows; ++y) {
+    int* l = labels.ptr<int>(y);
+    for (int x = 0; x < labels.cols; ++x) l[x] = final_id[l[x]];
+  }
+  std::vector<Region> merged(m);
+  for (int i = 0; i < n; ++i)
+    if (sets.find(static_cast<std::size_t>(i)) == static_cast<std::size_t>(i))
+      merged[root_id[i]] = regions[i];
+  return merged;
+}
+
+// Per final region: area, outline pixels (a 4-neighbour differs or lies outside), how many of
+// those lie on the image border, bounding box, and the contrast sums (boundary-length-weighted
+// colour distance to the neighbours).
+struct RegionStats {
+  std::vector<int> area, outline, on_border;
+  std::vector<cv::Rect> boxes;
+  std::vector<double> contrast_sum, contrast_len;
+};
+
+void outline_stats(const cv::Mat& labels, RegionStats& s) {
+  const int w = labels.cols, h = labels.rows;
+  const std::size_t m = s.area.size();
+  std::vector<int> x0(m, w), y0(m, h), x1(m, -1), y1(m, -1);
+  for (int y = 0; y < h; ++y) {
+    const int* l = labels.ptr<int>(y);
+    const int* up = y > 0 ? labels.ptr<int>(y - 1) : nullptr;
+    const int* down = y + 1 < h ? labels.ptr<int>(y + 1) : nullptr;
+    for (int x = 0; x < w; ++x) {
+      const int id = l[x];
+      ++s.area[id];
+      const bool border = x == 0 || y == 0 || x == w - 1 || y == h - 1;
+      if (border) {
+        ++s.outline[id];
+        ++s.on_border[id];
+      } else if (l[x - 1] != id || l[x + 1] != id || up[x] != id || down[x] != id) {
+        ++s.outline[id];
+      }
+      x0[id] = std::min(x0[id], x);
+      x1[id] = std::max(x1[id], x);
+      y0[id] = std::min(y0[id], y);
+      y1[id] = std::max(y1[id], y);
+    }
+  }
+  for (std::size_t i = 0; i < m; ++i)
+    s.boxes[i] = cv::Rect(x0[i], y0[i], x1[i] - x0[i] + 1, y1[i] - y0[i] + 1);
+}
+
+RegionStats region_stats(const cv::Mat& labels, const std::vector<Region>& merged) {
+  const std::size_t m = merged.size();
+  RegionStats s{std::vector<int>(m, 0),   std::vector<int>(m, 0),    std::vector<int>(m, 0),
+                std::vector<cv::Rect>(m), std::vector<double>(m, 0), std::vector<double>(m, 0)};
+  outline_stats(labels, s);
+  for (const auto& [key, len] : adjacency(labels)) {
+    const int a = first_of(key), b = second_of(key);
+    const double d = lab_distance(merged[a].mean(), merged[b].mean());
+    s.contrast_sum[a] += d * len;
+    s.contrast_sum[b] += d * len;
+    s.contrast_len[a] += len;
+    s.contrast_len[b] += len;
+  }
+  return s;
+}
+
+// Steps 3 and 4 for final region i: its mask, or nothing when it is structure or noise.
+std::optional<Mask> region_mask(const cv::Mat& labels, int i, const RegionStats& s,
+                                const cv::Mat& kernel, const SegmenterConfig& c) {
+  const int w = labels.cols, h = labels.rows;
+  const double max_area = c.max_area_fraction * static_cast<double>(w) * h;
+  if (s.area[i] < c.min_area || s.area[i] > max_area) return std::nullopt;
+  if (s.outline[i] > 0 && s.on_border[i] > c.max_border_fraction * s.outline[i])
+    return std::nullopt;
+  // Work in the box grown by the closing radius: closing can only add pixels within it.
+  const cv::Rect roi = (s.boxes[i] + cv::Size(2 * c.close_radius, 2 * c.close_radius) -
+                        cv::Point(c.close_radius, c.close_radius)) &
+                       cv::Rect(0, 0, w, h);
+  cv::Mat local;
+  cv::compare(labels(roi), i, local, cv::CMP_EQ);
+  if (!kernel.empty()) cv::morphologyEx(local, local, cv::MORPH_CLOSE, kernel);
+  const int a = cv::countNonZero(local);
+  if (a < c.min_area) return std::nullopt;
+  Mask mask;
+  mask.bitmap = cv::Mat::zeros(h, w, CV_8UC1);
+  local.copyTo(mask.bitmap(roi));
+  mask.box = cv::boundingRect(local) + roi.tl();
+  mask.area = a;
+  const double compact =
+      std::min(1.0, 4.0 * std::numbers::pi * s.area[i] / (double(s.outline[i]) * s.outline[i]));
+  const double d = s.contrast_len[i] > 0 ? s.contrast_sum[i] / s.contrast_len[i] : 0.0;
+  mask.score = 0.5 * compact + 0.5 * d / (d + kContrastHalf);
+  return mask;
+}
+
 }  // namespace
 
 std::vector<Mask> GraphSegmenter::segment(const cv::Mat& bgr_image, const cv::Mat& /*gt*/) const {
@@ -76,167 +241,23 @@ std::vector<Mask> GraphSegmenter::segment(const cv::Mat& bgr_image, const cv::Ma
   if (bgr_image.type() != CV_8UC3)
     throw core::Error("graph segmenter: expected an 8-bit BGR image (8UC3)");
   const SegmenterConfig& c = config_;
-  const int w = bgr_image.cols;
-  const int h = bgr_image.rows;
-
-  cv::Mat labels;
-  {
-    // The graph pass dominates the cost and works as well on a smaller image: object-sized
-    // regions are what the merging below builds anyway. Labels come back to full size, so the
-    // colour statistics and the masks keep full resolution.
-    const double scale = std::clamp(c.graph_scale, 0.1, 1.0);
-    const bool shrink = scale < 1.0;
-    cv::Mat input = bgr_image;
-    if (shrink) cv::resize(bgr_image, input, cv::Size(), scale, scale, cv::INTER_AREA);
-    auto gs = cv::ximgproc::segmentation::createGraphSegmentation(
-        c.graph_sigma * scale, static_cast<float>(c.graph_k * scale * scale),
-        std::max(1, static_cast<int>(std::lround(c.graph_min_size * scale * scale))));
-    gs->processImage(input, labels);
-    if (shrink) cv::resize(labels, labels, bgr_image.size(), 0, 0, cv::INTER_NEAREST);
-  }
+  cv::Mat labels = graph_labels(bgr_image, c);
   double max_label = 0;
   cv::minMaxLoc(labels, nullptr, &max_label);
   const int n = static_cast<int>(max_label) + 1;
+  std::vector<Region> regions = lab_regions(bgr_image, labels, n);
+  core::UnionFind sets(static_cast<std::size_t>(n));
+  merge_regions(labels, regions, c.merge_color_distance, sets);
+  const std::vector<Region> merged = compact_labels(labels, regions, sets);
+  const RegionStats stats = region_stats(labels, merged);
 
-  cv::Mat lab;
-  bgr_image.convertTo(lab, CV_32FC3, 1.0 / 255.0);  // float Lab: L 0..100, not squeezed to 8 bit
-  cv::cvtColor(lab, lab, cv::COLOR_BGR2Lab);
-
-  std::vector<Region> regions(n);
-  for (int y = 0; y < h; ++y) {
-    const int* l = labels.ptr<int>(y);
-    const cv::Vec3f* p = lab.ptr<cv::Vec3f>(y);
-    for (int x = 0; x < w; ++x) {
-      Region& r = regions[l[x]];
-      for (int k = 0; k < 3; ++k) r.sum[k] += p[x][k];
-      r.count += 1;
-    }
-  }
-
-  // Greedy merging, most similar pairs first.
-  std::vector<int> parent(n);
-  std::iota(parent.begin(), parent.end(), 0);
-  {
-    std::vector<std::tuple<double, std::uint64_t>> edges;
-    for (const auto& [key, len] : adjacency(labels)) {
-      const int a = static_cast<int>(key >> 32);
-      const int b = static_cast<int>(key & 0xffffffffu);
-      edges.emplace_back(lab_distance(regions[a].mean(), regions[b].mean()), key);
-    }
-    std::sort(edges.begin(), edges.end());
-    for (int pass = 0; pass < kMergePasses; ++pass) {
-      bool merged = false;
-      for (const auto& [d0, key] : edges) {
-        int a = find(parent, static_cast<int>(key >> 32));
-        int b = find(parent, static_cast<int>(key & 0xffffffffu));
-        if (a == b) continue;
-        if (lab_distance(regions[a].mean(), regions[b].mean()) > c.merge_color_distance) continue;
-        if (a > b) std::swap(a, b);  // lowest id becomes the root: deterministic
-        parent[b] = a;
-        for (int k = 0; k < 3; ++k) regions[a].sum[k] += regions[b].sum[k];
-        regions[a].count += regions[b].count;
-        merged = true;
-      }
-      if (!merged) break;
-    }
-  }
-
-  // Compact final labels.
-  std::vector<int> final_id(n, -1);
-  int m = 0;
-  for (int i = 0; i < n; ++i) {
-    const int r = find(parent, i);
-    if (final_id[r] < 0) final_id[r] = m++;
-    final_id[i] = final_id[r];
-  }
-  for (int y = 0; y < h; ++y) {
-    int* l = labels.ptr<int>(y);
-    for (int x = 0; x < w; ++x) l[x] = final_id[l[x]];
-  }
-  std::vector<Region> merged(m);
-  for (int i = 0; i < n; ++i) {
-    if (find(parent, i) != i) continue;
-    merged[final_id[i]] = regions[i];
-  }
-
-  // Per final region: area, outline pixels (a 4-neighbour differs or lies outside) and how many
-  // of those lie on the image border.
-  std::vector<int> area(m, 0), outline(m, 0), on_border(m, 0);
-  for (int y = 0; y < h; ++y) {
-    const int* l = labels.ptr<int>(y);
-    const int* up = y > 0 ? labels.ptr<int>(y - 1) : nullptr;
-    const int* down = y + 1 < h ? labels.ptr<int>(y + 1) : nullptr;
-    for (int x = 0; x < w; ++x) {
-      const int id = l[x];
-      ++area[id];
-      const bool border = x == 0 || y == 0 || x == w - 1 || y == h - 1;
-      if (border) {
-        ++outline[id];
-        ++on_border[id];
-      } else if (l[x - 1] != id || l[x + 1] != id || up[x] != id || down[x] != id) {
-        ++outline[id];
-      }
-    }
-  }
-  // Contrast: boundary-length-weighted mean colour distance to the neighbours.
-  std::vector<double> contrast_sum(m, 0.0), contrast_len(m, 0.0);
-  for (const auto& [key, len] : adjacency(labels)) {
-    const int a = static_cast<int>(key >> 32);
-    const int b = static_cast<int>(key & 0xffffffffu);
-    const double d = lab_distance(merged[a].mean(), merged[b].mean());
-    contrast_sum[a] += d * len;
-    contrast_sum[b] += d * len;
-    contrast_len[a] += len;
-    contrast_len[b] += len;
-  }
-
-  const double max_area = c.max_area_fraction * static_cast<double>(w) * h;
   const cv::Mat kernel =
       c.close_radius > 0 ? cv::getStructuringElement(
                                cv::MORPH_ELLIPSE, {2 * c.close_radius + 1, 2 * c.close_radius + 1})
                          : cv::Mat();
   std::vector<Mask> masks;
-  std::vector<cv::Rect> boxes(m);
-  {
-    std::vector<int> x0(m, w), y0(m, h), x1(m, -1), y1(m, -1);
-    for (int y = 0; y < h; ++y) {
-      const int* l = labels.ptr<int>(y);
-      for (int x = 0; x < w; ++x) {
-        const int id = l[x];
-        x0[id] = std::min(x0[id], x);
-        x1[id] = std::max(x1[id], x);
-        y0[id] = std::min(y0[id], y);
-        y1[id] = std::max(y1[id], y);
-      }
-    }
-    for (int i = 0; i < m; ++i)
-      boxes[i] = cv::Rect(x0[i], y0[i], x1[i] - x0[i] + 1, y1[i] - y0[i] + 1);
-  }
-  for (int i = 0; i < m; ++i) {
-    if (area[i] < c.min_area || area[i] > max_area) continue;
-    if (outline[i] > 0 && on_border[i] > c.max_border_fraction * outline[i]) continue;
-
-    // Work in the box grown by the closing radius: closing can only add pixels within it.
-    const cv::Rect roi = (boxes[i] + cv::Size(2 * c.close_radius, 2 * c.close_radius) -
-                          cv::Point(c.close_radius, c.close_radius)) &
-                         cv::Rect(0, 0, w, h);
-    cv::Mat local;
-    cv::compare(labels(roi), i, local, cv::CMP_EQ);
-    if (!kernel.empty()) cv::morphologyEx(local, local, cv::MORPH_CLOSE, kernel);
-    const int a = cv::countNonZero(local);
-    if (a < c.min_area) continue;
-
-    Mask mask;
-    mask.bitmap = cv::Mat::zeros(h, w, CV_8UC1);
-    local.copyTo(mask.bitmap(roi));
-    mask.box = cv::boundingRect(local) + roi.tl();
-    mask.area = a;
-    const double compact =
-        std::min(1.0, 4.0 * std::numbers::pi * area[i] / (double(outline[i]) * outline[i]));
-    const double d = contrast_len[i] > 0 ? contrast_sum[i] / contrast_len[i] : 0.0;
-    mask.score = 0.5 * compact + 0.5 * d / (d + kContrastHalf);
-    masks.push_back(std::move(mask));
-  }
+  for (int i = 0; i < static_cast<int>(merged.size()); ++i)
+    if (auto mask = region_mask(labels, i, stats, kernel, c)) masks.push_back(std::move(*mask));
   std::stable_sort(masks.begin(), masks.end(), [](const Mask& a, const Mask& b) {
     if (a.score != b.score) return a.score > b.score;
     return std::tie(a.box.y, a.box.x) < std::tie(b.box.y, b.box.x);

@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <vector>
 
+#include "ctxmap/core/config_fields.hpp"
 #include "ctxmap/core/trajectory.hpp"
 #include "ctxmap/io/recording.hpp"
 
@@ -18,9 +19,10 @@ struct KeyframeConfig {
 template <class V>
 void visit_fields(V& v, KeyframeConfig& c) {
   v.field("min_translation", c.min_translation,
-          "[m] a frame becomes a keyframe once the robot moved this far since the last one");
+          "[m] a frame becomes a keyframe once the robot moved this far since the last one",
+          core::at_least(0.0));
   v.field("min_rotation_deg", c.min_rotation_deg,
-          "[deg] ... or turned this much since the last one");
+          "[deg] ... or turned this much since the last one", core::at_least(0.0));
 }
 
 // Rows of `frames` that are keyframes: among frames with an image the first one, then each frame

@@ -1,5 +1,7 @@
 #include "ctxmap/perception/mask_io.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <climits>
 #include <cstdint>
@@ -169,6 +171,10 @@ FrameMasks frame_masks_from_json(std::string_view text, const std::string& file,
     f.masks.push_back(std::move(m));
   }
   return f;
+}
+
+std::string frame_file_stem(int frame) {
+  return fmt::format("{:06d}", frame);
 }
 
 void write_frame_masks(const std::filesystem::path& path, const FrameMasks& frame) {

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "ctxmap/core/calibration.hpp"
+#include "ctxmap/core/config_fields.hpp"
 #include "ctxmap/core/geometry.hpp"
 #include "ctxmap/perception/laser_points.hpp"
 
@@ -35,7 +36,8 @@ struct ProjectionConfig {
 template <class V>
 void visit_fields(V& v, ProjectionConfig& c) {
   v.field("min_depth", c.min_depth,
-          "[m] points this close to the camera plane or behind it are not projected");
+          "[m] points this close to the camera plane or behind it are not projected",
+          core::above(0.0));
   v.field("neighbourhood_px", c.neighbourhood_px,
           "[px] overlap filter: points landing within this distance of each other in the image are "
           "compared; the laser, sitting apart from the camera, sees surfaces behind nearer objects "
@@ -43,7 +45,8 @@ void visit_fields(V& v, ProjectionConfig& c) {
           "the filter");
   v.field("depth_margin", c.depth_margin,
           "[m] overlap filter: a point more than this much deeper than the nearest point in its "
-          "neighbourhood is dropped as hidden from the camera");
+          "neighbourhood is dropped as hidden from the camera",
+          core::at_least(0.0));
   v.field(
       "occluder_height", c.occluder_height,
       "[m above base_link z = 0, the floor] surface test: the scan's surfaces are taken to stand "
@@ -54,12 +57,14 @@ void visit_fields(V& v, ProjectionConfig& c) {
   v.field(
       "surface_gap", c.surface_gap,
       "[m] surface test: endpoints of neighbouring beams of one laser closer than this belong to "
-      "one surface");
+      "one surface",
+      core::at_least(0.0));
   v.field("bridge_width", c.bridge_width,
           "[m] surface test: an opening in the scan up to this wide, through which the laser sees "
           "deeper, is taken as spanned by the object around it (a vehicle's body between its "
           "wheels, a rack's beams between its uprights, a pallet's deck between its blocks: parts "
-          "above or below the scan plane that the camera sees); 0 disables bridging");
+          "above or below the scan plane that the camera sees); 0 disables bridging",
+          core::at_least(0.0));
 }
 
 struct ProjectedPoint {

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "ctxmap/core/config_fields.hpp"
 #include "ctxmap/perception/mask.hpp"
 
 namespace ctxmap::perception {
@@ -32,21 +33,29 @@ void visit_fields(V& v, SegmenterConfig& c) {
   v.choice(
       "backend", c.backend, {"graph", "oracle"},
       "graph: built-in weight-free segmenter; oracle: masks from the recording's ground truth");
-  v.field("graph_sigma", c.graph_sigma, "Gaussian smoothing before graph segmentation [px]");
-  v.field("graph_k", c.graph_k, "graph segmentation scale; larger gives larger initial segments");
-  v.field("graph_min_size", c.graph_min_size, "smallest initial graph segment [px at full size]");
+  v.field("graph_sigma", c.graph_sigma, "Gaussian smoothing before graph segmentation [px]",
+          core::at_least(0.0));
+  v.field("graph_k", c.graph_k, "graph segmentation scale; larger gives larger initial segments",
+          core::above(0.0));
+  v.field("graph_min_size", c.graph_min_size, "smallest initial graph segment [px at full size]",
+          core::at_least(1));
   v.field("graph_scale", c.graph_scale,
-          "the graph pass runs on the image scaled by this (0.1..1; labels return to full size, "
-          "smoothing and sizes scale with it); 1: full size, slower");
+          "the graph pass runs on the image scaled by this (labels return to full size, smoothing "
+          "and sizes scale with it); 1: full size, slower",
+          core::in_range(0.1, 1.0));
   v.field("merge_color_distance", c.merge_color_distance,
-          "merge adjacent segments whose mean colours differ less than this (CIE76 Lab delta E)");
+          "merge adjacent segments whose mean colours differ less than this (CIE76 Lab delta E)",
+          core::at_least(0.0));
   v.field("max_area_fraction", c.max_area_fraction,
-          "drop segments larger than this fraction of the image (floor, walls, ceiling)");
+          "drop segments larger than this fraction of the image (floor, walls, ceiling)",
+          core::Bounds{0.0, 1.0, true, false});
   v.field("max_border_fraction", c.max_border_fraction,
-          "drop segments with more than this fraction of their outline on the image border");
-  v.field("min_area", c.min_area,
-          "drop masks smaller than this [px]; also the GT visibility floor");
-  v.field("close_radius", c.close_radius, "morphological closing radius filling small holes [px]");
+          "drop segments with more than this fraction of their outline on the image border",
+          core::in_range(0.0, 1.0));
+  v.field("min_area", c.min_area, "drop masks smaller than this [px]; also the GT visibility floor",
+          core::at_least(1));
+  v.field("close_radius", c.close_radius, "morphological closing radius filling small holes [px]",
+          core::at_least(0));
 }
 
 class Segmenter {

@@ -1,8 +1,6 @@
 #include "ctxmap/pipeline/eval_stage.hpp"
 
-#include <map>
-#include <set>
-
+#include "ctxmap/core/config_fields.hpp"
 #include "ctxmap/core/error.hpp"
 #include "ctxmap/eval/gt_on_map.hpp"
 #include "ctxmap/eval/semantic_metrics.hpp"
@@ -20,6 +18,7 @@ namespace fs = std::filesystem;
 
 EvalStageSummary run_eval_stage(const io::Recording& rec, const EvalStageConfig& config,
                                 const fs::path& run) {
+  core::validate(config, "eval");
   const auto& gt = rec.ground_truth();
   if (!gt || gt->poses.empty())
     throw core::Error("evaluation needs a recording with ground truth (gt/)",
@@ -39,38 +38,10 @@ EvalStageSummary run_eval_stage(const io::Recording& rec, const EvalStageConfig&
   io::write_file_atomic(run / "metrics.md", eval::to_markdown(m));
 
   // The truth drawn like a prediction, for the paper's Fig. 4 comparison.
-  std::vector<fusion::SemanticPoint> truth_points(predicted.size());
-  for (std::size_t i = 0; i < predicted.size(); ++i) {
-    truth_points[i].p = predicted[i].p;
-    if (truth[i].void_point) continue;
-    truth_points[i].class_name = truth[i].class_name;
-    truth_points[i].instance = truth[i].instance;
-    truth_points[i].movability = truth[i].movability;
-  }
+  const std::vector<fusion::SemanticPoint> truth_points = eval::truth_as_points(predicted, truth);
   fusion::write_semantic_csv(run / "semantic_map_gt.csv", truth_points);
-  // Wrong objects: predicted instances whose class is not their points' majority true class.
-  std::map<int, std::map<std::string, int>> classes_of;
-  std::map<int, std::string> predicted_class;
-  for (std::size_t i = 0; i < predicted.size(); ++i) {
-    if (predicted[i].instance <= 0) continue;
-    predicted_class[predicted[i].instance] = predicted[i].class_name;
-    ++classes_of[predicted[i].instance][truth[i].void_point ? std::string() : truth[i].class_name];
-  }
-  std::map<std::string, std::vector<std::string>> aliases;
-  for (const auto& o : gt->objects) aliases[eval::normalize_class(o.class_name)] = o.aliases;
   viz::SemanticFigureOptions options;
-  for (const auto& [instance, votes] : classes_of) {
-    std::string majority;
-    int best = 0;
-    for (const auto& [c, n] : votes)
-      if (n > best) majority = c, best = n;
-    if (majority.empty()) continue;
-    const std::string pred = eval::normalize_class(predicted_class[instance]);
-    bool ok = pred == eval::normalize_class(majority);
-    for (const auto& a : aliases[eval::normalize_class(majority)])
-      ok = ok || pred == eval::normalize_class(a);
-    if (!ok) options.wrong_instances.insert(instance);
-  }
+  options.wrong_instances = eval::wrong_instances(predicted, truth, gt->objects);
   for (const auto& c : m.predicted_classes_absent_from_gt) options.absent_from_gt.insert(c);
   const io::MapServerMap grid = io::read_map_server(run / "map.yaml");
   viz::write_png(run / "semantic_map_vs_gt.png",

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "ctxmap/core/config_fields.hpp"
 #include "ctxmap/io/recording.hpp"
 
 namespace ctxmap::pipeline {
@@ -20,7 +21,10 @@ template <class V>
 void visit_fields(V& v, EvalStageConfig& c) {
   v.field("tolerance_m", c.tolerance_m,
           "a map point up to this far outside a ground-truth footprint belongs to that object [m] "
-          "(laser points lie on the surface; SLAM and range noise put them a few cm either side)");
+          "(laser points lie on the surface; SLAM and range noise put them a few cm either side); "
+          "the one truth tolerance: the segment stage's map-point labels and oracle fusion use it "
+          "too",
+          core::at_least(0.0));
 }
 
 struct EvalStageSummary {

@@ -6,9 +6,10 @@
 // semantic_map.png and movability_map.png over the occupancy grid.
 
 #include <filesystem>
-#include <utility>
 #include <vector>
 
+#include "ctxmap/association/clustering.hpp"
+#include "ctxmap/core/config_fields.hpp"
 #include "ctxmap/fusion/grow.hpp"
 #include "ctxmap/fusion/semantic_map.hpp"
 #include "ctxmap/io/recording.hpp"
@@ -20,8 +21,8 @@ struct FusionStageConfig {
   int merge_alike_cells = -1;
   bool merge_pieces = true;
   bool fill_hull = true;
+  // Only grow.gap is a key here: the size limit is association's (run_fuse_stage passes it on).
   fusion::GrowConfig grow;
-  double oracle_tolerance_m = 0.10;
 };
 
 template <class V>
@@ -29,10 +30,12 @@ void visit_fields(V& v, FusionStageConfig& c) {
   v.field("tolerance_cells", c.tolerance_cells,
           "a GM point whose cell no cluster footprint holds takes the nearest footprint within "
           "this many cells (Chebyshev); 0: exact cells only. Points on walls beside an object may "
-          "join it; the keyframes saw only part of each object, and every scan hit the rest");
+          "join it; the keyframes saw only part of each object, and every scan hit the rest",
+          core::at_least(0));
   v.field("merge_alike_cells", c.merge_alike_cells,
           "clusters the reasoning stage named alike whose footprints come within this many cells "
-          "are one object (its pieces); -1: never merge");
+          "are one object (its pieces); -1: never merge",
+          core::at_least(-1));
   v.field("merge_pieces", c.merge_pieces,
           "clusters holding pieces of one mask (perception.split_masks) that the reasoning stage "
           "named alike are one object: the mask showed one thing whose points the laser saw with "
@@ -42,24 +45,11 @@ void visit_fields(V& v, FusionStageConfig& c) {
           "hit (the GM holds what every scan hit; keyframes saw a part)");
   v.field("grow_gap", c.grow.gap,
           "[m] unlabeled points linked by steps up to this long to the points of exactly one named "
-          "object join it while it stays object-sized (grow_max_width x grow_max_length): the "
-          "faces the keyframes never showed, which the scans hit; 0 disables");
-  v.field("grow_max_width", c.grow.max_width, "[m] see grow_gap (as association.max_object_width)");
-  v.field("grow_max_length", c.grow.max_length,
-          "[m] see grow_gap (as association.max_object_length)");
-  v.field(
-      "oracle_tolerance_m", c.oracle_tolerance_m,
-      "oracle fusion: how far outside a ground-truth footprint a point still belongs to it [m]");
+          "object join it while it stays object-sized (association.max_object_width x "
+          "max_object_length): the faces the keyframes never showed, which the scans hit; 0 "
+          "disables",
+          core::at_least(0.0));
 }
-
-// Objects (one per cluster, in cluster order) that hold pieces of a common mask, masks_of[i]
-// listing the (frame, mask) pairs whose pieces object i holds, and that are named alike (same
-// normalised class, not unknown) become one: the smallest instance id, views added up, footprints
-// united. Different names keep the pieces apart: a pallet jack and its load, an object and the
-// wall its mask bled onto. Ordered by instance.
-std::vector<fusion::ObjectLabel> merge_pieces(
-    const std::vector<fusion::ObjectLabel>& objects,
-    const std::vector<std::vector<std::pair<int, int>>>& masks_of);
 
 struct FuseStageSummary {
   std::size_t points = 0;
@@ -69,12 +59,21 @@ struct FuseStageSummary {
 };
 
 // Reads gm_points.csv, clusters.json, reasoning.jsonl, observations.json (with merge_pieces) and
-// map.yaml from `run`. With `oracle`
-// (the recording, for its ground truth; poses.csv is read too), points take the ground-truth
-// instance instead (the paper's "fusion GT"), with the attributes predicted for the cluster that
-// covers most of that instance's points.
-// With `truth_attributes` as well (every module an oracle), each true instance takes its true
-// class and movability, also where no cluster covers it.
+// map.yaml from `run`. `clustering` gives the object-size limit (max_object_width x
+// max_object_length) that growing keeps to. With `oracle` (the recording, for its ground truth;
+// poses.csv is read too), points take the ground-truth instance instead (the paper's "fusion
+// GT"), with the attributes predicted for the cluster that covers most of that instance's points;
+// truth_tolerance_m (eval.tolerance_m) is how far outside a ground-truth footprint a point still
+// belongs to it. With `truth_attributes` as well (every module an oracle), each true instance
+// takes its true class and movability, also where no cluster covers it. Throws core::Error naming
+// the key of an invalid config.
+FuseStageSummary run_fuse_stage(const FusionStageConfig& config,
+                                const association::ClusteringConfig& clustering,
+                                double truth_tolerance_m, const std::filesystem::path& run,
+                                const io::Recording* oracle = nullptr,
+                                bool truth_attributes = false);
+// moved: use the overload taking association's clustering config and eval.tolerance_m (this one
+// passes their defaults).
 FuseStageSummary run_fuse_stage(const FusionStageConfig& config, const std::filesystem::path& run,
                                 const io::Recording* oracle = nullptr,
                                 bool truth_attributes = false);

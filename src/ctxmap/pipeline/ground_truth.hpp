@@ -17,10 +17,11 @@ namespace ctxmap::pipeline {
 std::vector<eval::BeamHit> beam_hits(const io::Recording& rec);
 
 // eval::ground_truth_labels for map points in the frame of `estimate` (the run's poses, one per
-// recording frame), with the recording's beam hits settling overlapping footprints.
+// recording frame), with the recording's beam hits settling overlapping footprints. tolerance_m:
+// eval.tolerance_m, which every stage passes (one knob for what belongs to a true object).
 std::vector<eval::GtPointLabel> label_map_points(const io::Recording& rec,
                                                  const core::Trajectory& estimate,
                                                  const std::vector<core::Vec2>& points,
-                                                 double tolerance_m = 0.10);
+                                                 double tolerance_m);
 
 }  // namespace ctxmap::pipeline

@@ -1,14 +1,20 @@
 #pragma once
 // Stages 2 and 3 of the pipeline: keyframes, instance masks, point-to-pixel projection with the
-// overlap filter and per-mask observations (`segment`), then instance clustering (`cluster`).
-// Run-directory artifacts (format_version 1):
+// overlap filter and per-mask observations (`segment`), then instance clustering (`cluster`). The
+// algorithms live in perception/ and association/; these functions read inputs, call them and
+// write the outputs.
+// Run-directory artifacts (format_version 1 unless named):
 //   keyframes.csv                  keyframes with their map poses (poses.csv columns)
 //   masks/NNNNNN.json              masks of keyframe NNNNNN (RLE, box, area, score)
 //   correspondences/NNNNNN.csv     laser,beam,u,v,depth,kept,mask (mask index or -1); rows with
 //                                  laser -1 are map points the camera sees (beam = their row in
 //                                  gm_points.csv), hidden map points are left out
-//   observations.json              per mask: frame, mask, kept laser points in the map frame
-//   clusters.json                  clusters: members (frame, mask), footprint size, centroid
+//   observations.json              format_version 3 (association/observation_io.hpp): per mask or
+//                                  piece of a mask: frame, mask, viewpoint, image columns of a
+//                                  piece, kept laser points in the map frame
+//   clusters.json                  clusters: members (frame, mask), footprint, centroid
+//                                  (association/cluster_io.hpp)
+//   cluster_metrics.json           clustering metrics against ground truth
 //   perception_metrics.json        stage metrics against ground truth (when the recording has it)
 
 #include <filesystem>
@@ -19,6 +25,7 @@
 #include "ctxmap/association/cluster_metrics.hpp"
 #include "ctxmap/association/clustering.hpp"
 #include "ctxmap/association/observation.hpp"
+#include "ctxmap/core/config_fields.hpp"
 #include "ctxmap/core/trajectory.hpp"
 #include "ctxmap/io/recording.hpp"
 #include "ctxmap/perception/keyframes.hpp"
@@ -56,7 +63,8 @@ void visit_fields(V& v, PerceptionConfig& c) {
   v.field(
       "map_points_range", c.map_points_range,
       "[m] map points farther than this from the camera are not projected (masks of far objects "
-      "are too coarse to label single points)");
+      "are too coarse to label single points)",
+      core::above(0.0));
   v.field("see_over_occluders", c.see_over_occluders,
           "a point the surface test hides is kept when its pixel lies in a mask that neither end "
           "of the hiding surface lies in and its depth lies within depth_margin of what that mask "
@@ -75,10 +83,13 @@ void visit_fields(V& v, PerceptionConfig& c) {
            "alike (fusion.merge_pieces); auto: on for the built-in segmenter, whose colour "
            "regions often span objects, off for the oracle's whole-object masks");
   v.field("split_gap", c.split_gap,
-          "[m] split_masks: points closer than this are one piece (as association.stray_gap)");
+          "[m] split_masks: points closer than this are one piece (as association.stray_gap); 0 "
+          "keeps masks whole",
+          core::at_least(0.0));
   v.field("split_keep", c.split_keep,
           "pieces with fewer than this fraction of the largest piece's points are strays and are "
-          "dropped");
+          "dropped",
+          core::in_range(0.0, 1.0));
 }
 
 struct AssociationConfig {
@@ -110,7 +121,13 @@ struct ClusterStageSummary {
   double wall_s = 0.0;
 };
 
-// poses: one per recording frame (row order), map frame.
+// poses: one per recording frame (row order), map frame. truth_tolerance_m (eval.tolerance_m):
+// how far outside a ground-truth footprint a map point still belongs to it, for the map points'
+// ground-truth labels (metrics only). Throws core::Error naming the key of an invalid config.
+SegmentStageSummary run_segment_stage(const io::Recording& recording, const core::Trajectory& poses,
+                                      const PerceptionConfig& config,
+                                      const std::filesystem::path& run, double truth_tolerance_m);
+// moved: use the overload taking eval.tolerance_m (this one passes EvalStageConfig's default).
 SegmentStageSummary run_segment_stage(const io::Recording& recording, const core::Trajectory& poses,
                                       const PerceptionConfig& config,
                                       const std::filesystem::path& run);
@@ -118,11 +135,12 @@ SegmentStageSummary run_segment_stage(const io::Recording& recording, const core
 ClusterStageSummary run_cluster_stage(const AssociationConfig& config,
                                       const std::filesystem::path& run);
 
+// moved: use association::write_observations (association/observation_io.hpp)
 void write_observations(const std::filesystem::path& path,
                         const std::vector<association::Observation>& observations);
+// moved: use association::read_observations (association/observation_io.hpp)
 std::vector<association::Observation> read_observations(const std::filesystem::path& path);
-// clusters.json back: ids, member observation ids, gt_instance and footprint (when written);
-// `resolution`, when given, receives the footprint cell size. Errors name the file and cluster.
+// moved: use association::read_clusters (association/cluster_io.hpp)
 std::vector<association::Cluster> read_clusters(const std::filesystem::path& path,
                                                 double* resolution = nullptr);
 

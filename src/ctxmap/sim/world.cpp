@@ -334,72 +334,73 @@ std::optional<Hit> World::intersect(int index, const Vec3& origin, const Vec3& d
                          t_max);
 }
 
-std::optional<Hit> World::intersect_local(int index, const Vec3& o, const Vec3& origin,
-                                          const Vec3& dir, double t_min, double t_max) const {
-  const Primitive& p = primitives_[index];
-  Hit hit;
-  hit.primitive = index;
-  switch (p.shape) {
-    case Shape::kFloor:
-    case Shape::kCeiling: {
-      const double h = p.world_from_local.translation().z();
-      if (std::abs(dir.z()) < 1e-12) return std::nullopt;
-      const double t = (h - origin.z()) / dir.z();
-      const bool facing = p.shape == Shape::kFloor ? dir.z() < 0 : dir.z() > 0;
-      if (!facing || t <= t_min || t >= t_max) return std::nullopt;
-      hit.t = t;
-      hit.local_point = origin + t * dir - Vec3(0, 0, h);
-      hit.local_normal = Vec3(0, 0, p.shape == Shape::kFloor ? 1.0 : -1.0);
-      return hit;
+namespace {
+
+// Floor and ceiling: horizontal planes at the primitive's height, hit from the facing side only.
+std::optional<Hit> intersect_plane(const Primitive& p, Hit hit, const Vec3& origin, const Vec3& dir,
+                                   double t_min, double t_max) {
+  const double h = p.world_from_local.translation().z();
+  if (std::abs(dir.z()) < 1e-12) return std::nullopt;
+  const double t = (h - origin.z()) / dir.z();
+  const bool facing = p.shape == Shape::kFloor ? dir.z() < 0 : dir.z() > 0;
+  if (!facing || t <= t_min || t >= t_max) return std::nullopt;
+  hit.t = t;
+  hit.local_point = origin + t * dir - Vec3(0, 0, h);
+  hit.local_normal = Vec3(0, 0, p.shape == Shape::kFloor ? 1.0 : -1.0);
+  return hit;
+}
+
+// Slabs; o and d in the box's frame.
+std::optional<Hit> intersect_box(const Primitive& p, Hit hit, const Vec3& o, const Vec3& d,
+                                 double t_min, double t_max) {
+  double t0 = t_min, t1 = t_max;
+  int axis = -1;
+  double sign = 0;
+  for (int a = 0; a < 3; ++a) {
+    if (std::abs(d[a]) < 1e-15) {
+      if (o[a] < -p.half_size[a] || o[a] > p.half_size[a]) return std::nullopt;
+      continue;
     }
-    default:
-      break;
-  }
-  const Vec3 d = p.local_from_world.linear() * dir;
-  if (p.shape == Shape::kBox) {
-    double t0 = t_min, t1 = t_max;
-    int axis = -1;
-    double sign = 0;
-    for (int a = 0; a < 3; ++a) {
-      if (std::abs(d[a]) < 1e-15) {
-        if (o[a] < -p.half_size[a] || o[a] > p.half_size[a]) return std::nullopt;
-        continue;
-      }
-      double ta = (-p.half_size[a] - o[a]) / d[a];
-      double tb = (p.half_size[a] - o[a]) / d[a];
-      double s = -1.0;
-      if (ta > tb) {
-        std::swap(ta, tb);
-        s = 1.0;
-      }
-      if (ta > t0) {
-        t0 = ta;
-        axis = a;
-        sign = s;
-      }
-      t1 = std::min(t1, tb);
-      if (t0 > t1) return std::nullopt;
+    double ta = (-p.half_size[a] - o[a]) / d[a];
+    double tb = (p.half_size[a] - o[a]) / d[a];
+    double s = -1.0;
+    if (ta > tb) {
+      std::swap(ta, tb);
+      s = 1.0;
     }
-    if (axis < 0) return std::nullopt;  // origin inside the box: not a visible surface
-    hit.t = t0;
-    hit.local_point = o + t0 * d;
-    hit.local_normal = Vec3::Zero();
-    hit.local_normal[axis] = sign;
-    return hit;
+    if (ta > t0) {
+      t0 = ta;
+      axis = a;
+      sign = s;
+    }
+    t1 = std::min(t1, tb);
+    if (t0 > t1) return std::nullopt;
   }
-  if (p.shape == Shape::kSphere) {
-    const double b = o.dot(d);
-    const double c = o.squaredNorm() - p.radius * p.radius;
-    const double disc = b * b - c;
-    if (disc < 0) return std::nullopt;
-    const double t = -b - std::sqrt(disc);
-    if (t <= t_min || t >= t_max) return std::nullopt;
-    hit.t = t;
-    hit.local_point = o + t * d;
-    hit.local_normal = hit.local_point / p.radius;
-    return hit;
-  }
-  // Cylinder along local z: the side, then the caps.
+  if (axis < 0) return std::nullopt;  // origin inside the box: not a visible surface
+  hit.t = t0;
+  hit.local_point = o + t0 * d;
+  hit.local_normal = Vec3::Zero();
+  hit.local_normal[axis] = sign;
+  return hit;
+}
+
+std::optional<Hit> intersect_sphere(const Primitive& p, Hit hit, const Vec3& o, const Vec3& d,
+                                    double t_min, double t_max) {
+  const double b = o.dot(d);
+  const double c = o.squaredNorm() - p.radius * p.radius;
+  const double disc = b * b - c;
+  if (disc < 0) return std::nullopt;
+  const double t = -b - std::sqrt(disc);
+  if (t <= t_min || t >= t_max) return std::nullopt;
+  hit.t = t;
+  hit.local_point = o + t * d;
+  hit.local_normal = hit.local_point / p.radius;
+  return hit;
+}
+
+// Cylinder along local z: the side, then the caps.
+std::optional<Hit> intersect_cylinder(const Primitive& p, Hit hit, const Vec3& o, const Vec3& d,
+                                      double t_min, double t_max) {
   const double r2 = p.radius * p.radius, h = p.half_size.z();
   double best = t_max;
   Vec3 normal = Vec3::Zero();
@@ -434,6 +435,21 @@ std::optional<Hit> World::intersect_local(int index, const Vec3& o, const Vec3& 
   hit.local_point = o + best * d;
   hit.local_normal = normal;
   return hit;
+}
+
+}  // namespace
+
+std::optional<Hit> World::intersect_local(int index, const Vec3& o, const Vec3& origin,
+                                          const Vec3& dir, double t_min, double t_max) const {
+  const Primitive& p = primitives_[index];
+  Hit hit;
+  hit.primitive = index;
+  if (p.shape == Shape::kFloor || p.shape == Shape::kCeiling)
+    return intersect_plane(p, hit, origin, dir, t_min, t_max);
+  const Vec3 d = p.local_from_world.linear() * dir;
+  if (p.shape == Shape::kBox) return intersect_box(p, hit, o, d, t_min, t_max);
+  if (p.shape == Shape::kSphere) return intersect_sphere(p, hit, o, d, t_min, t_max);
+  return intersect_cylinder(p, hit, o, d, t_min, t_max);
 }
 
 std::optional<Hit> World::cast(const Vec3& origin, const Vec3& dir, double t_max,

@@ -1,0 +1,81 @@
+#include "ctxmap/fusion/merge.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cctype>
+
+#include "ctxmap/association/observation.hpp"
+
+namespace ctxmap::fusion {
+namespace {
+
+using association::cell_key;
+
+ObjectLabel object(int instance, std::string cls, std::vector<std::int64_t> cells) {
+  ObjectLabel o;
+  o.instance = instance;
+  o.class_name = std::move(cls);
+  o.views = 1;
+  o.footprint = std::move(cells);
+  return o;
+}
+
+// Case-blind, as the pipeline's eval::normalize_class is for these names.
+bool same_class(const std::string& a, const std::string& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (std::tolower(static_cast<unsigned char>(a[i])) !=
+        std::tolower(static_cast<unsigned char>(b[i])))
+      return false;
+  return true;
+}
+
+// Pieces of one mask join when named alike, and only then: a pallet's two stringers are one
+// pallet, the pallet jack under it and the wall the mask bled onto stay apart.
+TEST(MergePieces, JoinsPiecesOfOneMaskNamedAlike) {
+  const std::vector<ObjectLabel> objects = {
+      object(1, "pallet", {cell_key(0, 0)}),      object(2, "Pallet", {cell_key(5, 0)}),
+      object(3, "pallet jack", {cell_key(0, 2)}), object(4, "unknown", {cell_key(9, 9)}),
+      object(5, "unknown", {cell_key(9, 8)}),     object(6, "pallet", {cell_key(40, 0)}),
+      object(7, "pallet", {cell_key(6, 0)})};
+  const std::vector<std::vector<std::pair<int, int>>> masks_of = {
+      {{10, 1}},               // 1: a piece of frame 10's mask 1
+      {{10, 1}, {20, 3}},      // 2: pieces of it and of frame 20's mask 3
+      {{10, 1}},               // 3: another name
+      {{10, 1}},               // 4, 5: unknown names nothing
+      {{10, 1}},          {},  // 6: alike, but shares no mask
+      {{20, 3}}};              // 7: joins 2 through frame 20, hence 1 as well
+  const auto merged = merge_pieces(objects, masks_of, same_class);
+  ASSERT_EQ(merged.size(), 5u);
+  EXPECT_EQ(merged[0].instance, 1);
+  EXPECT_EQ(merged[0].views, 3);
+  EXPECT_EQ(merged[0].footprint,
+            (association::Footprint{cell_key(0, 0), cell_key(5, 0), cell_key(6, 0)}));
+  EXPECT_EQ(merged[1].instance, 3);
+  EXPECT_EQ(merged[2].instance, 4);
+  EXPECT_EQ(merged[3].instance, 5);
+  EXPECT_EQ(merged[4].instance, 6);
+  EXPECT_EQ(merge_pieces(objects, {}, same_class).size(), objects.size());
+}
+
+// Alike objects within reach cells join, transitively; others and unknowns stay; reach -1 never.
+TEST(MergeAlike, JoinsAlikeFootprintsWithinReach) {
+  const std::vector<ObjectLabel> objects = {
+      object(1, "rack", {cell_key(0, 0)}),    object(2, "Rack", {cell_key(2, 2)}),
+      object(3, "rack", {cell_key(4, 0)}),    object(4, "box", {cell_key(1, 0)}),
+      object(5, "unknown", {cell_key(0, 1)}), object(6, "unknown", {cell_key(0, 2)}),
+      object(7, "rack", {cell_key(10, 10)})};
+  const auto merged = merge_alike(objects, 2, same_class);
+  ASSERT_EQ(merged.size(), 5u);
+  EXPECT_EQ(merged[0].instance, 1);
+  EXPECT_EQ(merged[0].views, 3);  // 1, 2 and, through 2, 3
+  EXPECT_EQ(merged[1].instance, 4);
+  EXPECT_EQ(merged[2].instance, 5);
+  EXPECT_EQ(merged[3].instance, 6);
+  EXPECT_EQ(merged[4].instance, 7);
+  EXPECT_EQ(merge_alike(objects, -1, same_class).size(), objects.size());
+  EXPECT_EQ(merge_alike(objects, 1, same_class).size(), objects.size());
+}
+
+}  // namespace
+}  // namespace ctxmap::fusion
