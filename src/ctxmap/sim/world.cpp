@@ -337,8 +337,10 @@ std::optional<Hit> World::intersect(int index, const Vec3& origin, const Vec3& d
 namespace {
 
 // Floor and ceiling: horizontal planes at the primitive's height, hit from the facing side only.
-std::optional<Hit> intersect_plane(const Primitive& p, Hit hit, const Vec3& origin, const Vec3& dir,
-                                   double t_min, double t_max) {
+std::optional<Hit> intersect_plane(const Primitive& p, int index, const Vec3& origin,
+                                   const Vec3& dir, double t_min, double t_max) {
+  Hit hit;
+  hit.primitive = index;
   const double h = p.world_from_local.translation().z();
   if (std::abs(dir.z()) < 1e-12) return std::nullopt;
   const double t = (h - origin.z()) / dir.z();
@@ -351,8 +353,10 @@ std::optional<Hit> intersect_plane(const Primitive& p, Hit hit, const Vec3& orig
 }
 
 // Slabs; o and d in the box's frame.
-std::optional<Hit> intersect_box(const Primitive& p, Hit hit, const Vec3& o, const Vec3& d,
+std::optional<Hit> intersect_box(const Primitive& p, int index, const Vec3& o, const Vec3& d,
                                  double t_min, double t_max) {
+  Hit hit;
+  hit.primitive = index;
   double t0 = t_min, t1 = t_max;
   int axis = -1;
   double sign = 0;
@@ -384,8 +388,10 @@ std::optional<Hit> intersect_box(const Primitive& p, Hit hit, const Vec3& o, con
   return hit;
 }
 
-std::optional<Hit> intersect_sphere(const Primitive& p, Hit hit, const Vec3& o, const Vec3& d,
+std::optional<Hit> intersect_sphere(const Primitive& p, int index, const Vec3& o, const Vec3& d,
                                     double t_min, double t_max) {
+  Hit hit;
+  hit.primitive = index;
   const double b = o.dot(d);
   const double c = o.squaredNorm() - p.radius * p.radius;
   const double disc = b * b - c;
@@ -399,8 +405,10 @@ std::optional<Hit> intersect_sphere(const Primitive& p, Hit hit, const Vec3& o, 
 }
 
 // Cylinder along local z: the side, then the caps.
-std::optional<Hit> intersect_cylinder(const Primitive& p, Hit hit, const Vec3& o, const Vec3& d,
+std::optional<Hit> intersect_cylinder(const Primitive& p, int index, const Vec3& o, const Vec3& d,
                                       double t_min, double t_max) {
+  Hit hit;
+  hit.primitive = index;
   const double r2 = p.radius * p.radius, h = p.half_size.z();
   double best = t_max;
   Vec3 normal = Vec3::Zero();
@@ -442,14 +450,12 @@ std::optional<Hit> intersect_cylinder(const Primitive& p, Hit hit, const Vec3& o
 std::optional<Hit> World::intersect_local(int index, const Vec3& o, const Vec3& origin,
                                           const Vec3& dir, double t_min, double t_max) const {
   const Primitive& p = primitives_[index];
-  Hit hit;
-  hit.primitive = index;
   if (p.shape == Shape::kFloor || p.shape == Shape::kCeiling)
-    return intersect_plane(p, hit, origin, dir, t_min, t_max);
+    return intersect_plane(p, index, origin, dir, t_min, t_max);
   const Vec3 d = p.local_from_world.linear() * dir;
-  if (p.shape == Shape::kBox) return intersect_box(p, hit, o, d, t_min, t_max);
-  if (p.shape == Shape::kSphere) return intersect_sphere(p, hit, o, d, t_min, t_max);
-  return intersect_cylinder(p, hit, o, d, t_min, t_max);
+  if (p.shape == Shape::kBox) return intersect_box(p, index, o, d, t_min, t_max);
+  if (p.shape == Shape::kSphere) return intersect_sphere(p, index, o, d, t_min, t_max);
+  return intersect_cylinder(p, index, o, d, t_min, t_max);
 }
 
 std::optional<Hit> World::cast(const Vec3& origin, const Vec3& dir, double t_max,
