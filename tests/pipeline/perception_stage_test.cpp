@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <map>
 #include <numbers>
 #include <random>
@@ -102,6 +103,9 @@ TEST(PerceptionStage, OracleMasksAndPosesGivePureClusters) {
   AssociationConfig ac;
   const ClusterStageSummary c = run_cluster_stage(ac, run);
   ASSERT_TRUE(c.metrics.has_value());
+  std::cout << "oracle masks and poses: " << s.keyframes << " keyframes (rule: " << fewest << ".."
+            << most << "), purity " << c.metrics->purity << "\n";
+  // Regression bound; measured 1.0 (2026-12-16). Keyframes: 94 within the rule's 25..160.
   EXPECT_GE(c.metrics->purity, 0.98);
   // The pallet jack is the exception: its laser-height parts sit under and behind its load, so the
   // overlap filter leaves it a point or two.
@@ -139,6 +143,9 @@ TEST(PerceptionStage, MapPointsAddObservationsKeepClustersPure) {
   };
   const auto [scan_only, scan_metrics] = points_and_metrics(false);
   const auto [with_map, map_metrics] = points_and_metrics(true);
+  std::cout << "map points: " << scan_only << " -> " << with_map << " observation points, purity "
+            << scan_metrics.purity << " -> " << map_metrics.purity << "\n";
+  // Regression bounds; measured 2026-12-16: 9198 -> 22398 points, purity 1.0 -> 1.0.
   EXPECT_GT(with_map, scan_only + scan_only / 4);
   EXPECT_GE(map_metrics.purity, 0.98);
   // Measured 20 of 21 against 21: more points per mask let one small instance's observations join
@@ -171,6 +178,7 @@ TEST(PerceptionStage, PointsBehindAMasksObjectDoNotJoinIt) {
   const auto [walls_before, objects_before] = void_and_object_points(0.0);
   const auto [walls_after, objects_after] =
       void_and_object_points(PerceptionConfig{}.behind_object_margin);
+  // Regression bounds against the measured values above.
   EXPECT_LT(walls_after, walls_before * 17 / 20);
   EXPECT_GT(objects_after, objects_before * 97 / 100);
   fs::remove_all(run);
@@ -224,12 +232,16 @@ TEST(PerceptionStage, MasksWhosePointsFallApartArePieces) {
       EXPECT_GE(a->columns[0], 0);
       EXPECT_LE(a->columns[0], a->columns[1]);
       EXPECT_LT(a->columns[1], rec.calibration().camera.width);
-      for (const auto* b : list)
-        if (a != b)
-          for (const auto& p : a->points)
-            for (const auto& q : b->points) ASSERT_GT((p - q).norm(), gap);
+      for (const auto* b : list) {
+        if (a == b) continue;
+        for (const auto& p : a->points)
+          for (const auto& q : b->points) ASSERT_GT((p - q).norm(), gap);
+      }
     }
   }
+  std::cout << "pieces: " << split_masks << " masks split, observations mixing instances "
+            << mixed_whole << " -> " << mixed_pieces << "\n";
+  // Regression bound; measured 2026-12-16: 180 masks split, mixing observations 83 -> 64.
   EXPECT_GT(split_masks, 10);
   fs::remove_all(run);
 }
