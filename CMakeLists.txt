@@ -38,13 +38,13 @@ ctxmap_module(core DEPS Eigen3::Eigen yaml-cpp fmt::fmt Threads::Threads)
 ctxmap_module(io DEPS ctxmap_core ${OpenCV_LIBS} nlohmann_json::nlohmann_json)
 ctxmap_module(sim DEPS ctxmap_core ctxmap_io ${OpenCV_LIBS} TBB::tbb)
 ctxmap_module(slam DEPS ctxmap_core ctxmap_io ${OpenCV_LIBS} TBB::tbb)
-ctxmap_module(perception DEPS ctxmap_core ctxmap_io ${OpenCV_LIBS} TBB::tbb)
 ctxmap_module(association DEPS ctxmap_core ctxmap_io)
+ctxmap_module(perception DEPS ctxmap_core ctxmap_io ctxmap_association ${OpenCV_LIBS} TBB::tbb)
 ctxmap_module(reasoning DEPS ctxmap_core ctxmap_io ctxmap_perception ctxmap_association ${OpenCV_LIBS} yaml-cpp nlohmann_json::nlohmann_json CURL::libcurl OpenSSL::Crypto)
 ctxmap_module(fusion DEPS ctxmap_core ctxmap_io ctxmap_association)
-ctxmap_module(eval DEPS ctxmap_core ctxmap_io ctxmap_fusion)
+ctxmap_module(eval DEPS ctxmap_core ctxmap_io ctxmap_association ctxmap_fusion)
 ctxmap_module(viz DEPS ctxmap_core ctxmap_io ctxmap_slam ctxmap_fusion ${OpenCV_LIBS})
-ctxmap_module(pipeline DEPS ctxmap_core ctxmap_io ctxmap_sim ctxmap_slam ctxmap_perception ctxmap_association ctxmap_reasoning ctxmap_fusion ctxmap_eval ctxmap_viz)
+ctxmap_module(pipeline DEPS ctxmap_core ctxmap_io ctxmap_sim ctxmap_slam ctxmap_association ctxmap_perception ctxmap_reasoning ctxmap_fusion ctxmap_eval ctxmap_viz)
 
 # Prompts, the ontology and scenes are found at run time relative to the executable
 # (core/resources.hpp). Only that one file knows the checkout, as a fallback for binaries that run

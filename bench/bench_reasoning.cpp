@@ -8,6 +8,7 @@
 #include <random>
 
 #include "ctxmap/io/atomic_write.hpp"
+#include "ctxmap/pipeline/eval_stage.hpp"
 #include "ctxmap/pipeline/perception_stage.hpp"
 #include "ctxmap/pipeline/reasoning_stage.hpp"
 #include "ctxmap/sim/recorder.hpp"
@@ -34,7 +35,7 @@ int main(int argc, char** argv) {
   const fs::path run = tmp / "run";
   pipeline::PerceptionConfig pc;
   pc.segmentation.backend = "oracle";
-  pipeline::run_segment_stage(rec, poses, pc, run);
+  pipeline::run_segment_stage(rec, poses, pc, run, pipeline::EvalStageConfig{}.tolerance_m);
   pipeline::run_cluster_stage(pipeline::AssociationConfig{}, run);
   // Exactly 20 objects.
   auto doc = nlohmann::json::parse(io::read_file(run / "clusters.json"));

@@ -7,6 +7,7 @@
 #include "ctxmap/core/error.hpp"
 #include "ctxmap/io/poses_csv.hpp"
 #include "ctxmap/io/recording.hpp"
+#include "ctxmap/io/true_trajectory.hpp"
 #include "ctxmap/pipeline/config.hpp"
 #include "ctxmap/pipeline/perception_stage.hpp"
 #include "ctxmap/pipeline/slam_stage.hpp"
@@ -27,10 +28,7 @@ core::Trajectory frame_poses(const io::Recording& rec, const std::filesystem::pa
     if (!rec.ground_truth() || rec.ground_truth()->poses.empty())
       throw core::Error("--oracle-poses needs a recording with gt/poses.csv",
                         {rec.dir().string(), 0, ""});
-    core::Trajectory gt;
-    for (std::size_t i = 0; i < frames.size(); ++i)
-      gt.push_back({frames[i].index, frames[i].stamp_ns, rec.ground_truth()->poses[i]});
-    return gt;
+    return io::true_trajectory(rec);
   }
   const auto path = run / "poses.csv";
   if (!std::filesystem::exists(path))

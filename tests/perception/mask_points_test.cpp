@@ -98,11 +98,6 @@ TEST(MaskPoints, PointsThatFallApartArePieces) {
   EXPECT_EQ(majority_instance({0, 3, 3, -1, 0, 2}), 0);
 }
 
-TEST(MaskPoints, FrameFileStem) {
-  EXPECT_EQ(frame_file_stem(0), "000000");
-  EXPECT_EQ(frame_file_stem(1234), "001234");
-}
-
 // Map points within range of the camera become points of the frame, at their laser's height.
 TEST(MapPoints, WithinRangeBecomeFramePoints) {
   core::Calibration calib = level_camera();

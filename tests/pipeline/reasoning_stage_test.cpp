@@ -16,8 +16,11 @@
 #include <set>
 #include <sstream>
 
+#include "ctxmap/association/cluster_io.hpp"
+#include "ctxmap/association/observation_io.hpp"
 #include "ctxmap/io/atomic_write.hpp"
 #include "ctxmap/perception/mask_io.hpp"
+#include "ctxmap/pipeline/eval_stage.hpp"
 #include "ctxmap/pipeline/perception_stage.hpp"
 #include "demo_recording.hpp"
 #include "reasoning/fake_vlm_server.hpp"
@@ -39,7 +42,7 @@ const fs::path& perception_run() {
     const fs::path dir = fs::temp_directory_path() / ("ctxmap-reason-base-" + std::to_string(rd()));
     PerceptionConfig pc;
     pc.segmentation.backend = "oracle";
-    run_segment_stage(rec, poses, pc, dir);
+    run_segment_stage(rec, poses, pc, dir, EvalStageConfig{}.tolerance_m);
     run_cluster_stage(AssociationConfig{}, dir);
     return dir;
   }();
@@ -94,7 +97,7 @@ TEST(ReasoningStage, OracleAnswersGroundTruth) {
   ReasoningConfig c;
   c.backend.backend = "oracle";
   const auto s = run_reason_stage(demo(), c, run.dir);
-  const auto clusters = read_clusters(run.dir / "clusters.json");
+  const auto clusters = association::read_clusters(run.dir / "clusters.json");
   ASSERT_EQ(s.objects, static_cast<int>(clusters.size()));
   const auto recs = records(run.dir);
   ASSERT_EQ(recs.size(), clusters.size());
@@ -139,7 +142,8 @@ TEST(ReasoningStage, ScriptedServerEveryCaseEndsInARecord) {
   server.push({.body = answer("barrier", "immovable"), .delay_ms = 2500});  // beyond the timeout
   server.push({.body = answer("barrier", "immovable")});
   server.push({.status = 400, .body = reasoning::testing::error_body(400, "bad image")});
-  const int clusters = static_cast<int>(read_clusters(run.dir / "clusters.json").size());
+  const int clusters =
+      static_cast<int>(association::read_clusters(run.dir / "clusters.json").size());
   ASSERT_GE(clusters, 10);
   for (int k = 9; k < clusters; ++k) server.push({.body = answer("box", "movable")});
 
@@ -188,7 +192,8 @@ TEST(ReasoningStage, GeminiRouteAndSingleView) {
   ReasoningConfig c = http_config("gemini", server.gemini_base_url());
   c.backend.api_key_env = "CTXMAP_TEST_GEMINI_KEY";
   c.views.views = "single";
-  const int clusters = static_cast<int>(read_clusters(run.dir / "clusters.json").size());
+  const int clusters =
+      static_cast<int>(association::read_clusters(run.dir / "clusters.json").size());
   for (int k = 0; k < clusters; ++k) server.push({.body = answer("pallet", "movable")});
   const auto s = run_reason_stage(demo(), c, run.dir);
   EXPECT_EQ(s.answered, clusters);
@@ -227,21 +232,22 @@ TEST(ReasoningStage, PiecesAreShownAlone) {
   auto green = [](bool pieces) {
     TempRun run;
     if (pieces) {
-      auto obs = read_observations(run.dir / "observations.json");
+      auto obs = association::read_observations(run.dir / "observations.json");
       for (auto& o : obs) {
         const auto frame = perception::read_frame_masks(
             run.dir / "masks" / fmt::format("{:06d}.json", o.frame), false);
         const cv::Rect box = frame.masks.at(static_cast<std::size_t>(o.mask)).box;
         o.columns = {box.x, box.x + 3};
       }
-      write_observations(run.dir / "observations.json", obs);
+      association::write_observations(run.dir / "observations.json", obs);
     }
     FakeVlmServer server;
     server.expect_schema = true;
     ReasoningConfig c = http_config("openai", server.openai_base_url());
     c.views.views = "single";
     c.max_in_flight = 1;  // requests in cluster order, the same in both runs
-    const int clusters = static_cast<int>(read_clusters(run.dir / "clusters.json").size());
+    const int clusters =
+        static_cast<int>(association::read_clusters(run.dir / "clusters.json").size());
     for (int k = 0; k < clusters; ++k) server.push({.body = answer("pallet", "movable")});
     run_reason_stage(demo(), c, run.dir);
     for (const auto& v : server.violations()) ADD_FAILURE() << v;
@@ -270,7 +276,8 @@ TEST(ReasoningStage, CacheRerunAndKeyAppearsNowhere) {
   ReasoningConfig c = http_config("openai", server.openai_base_url());
   c.backend.api_key_env = "CTXMAP_TEST_OPENAI_KEY";
   c.cache_dir = "";  // <run>/cache/vlm
-  const int clusters = static_cast<int>(read_clusters(run.dir / "clusters.json").size());
+  const int clusters =
+      static_cast<int>(association::read_clusters(run.dir / "clusters.json").size());
   for (int k = 0; k < clusters; ++k) server.push({.body = answer("pallet", "movable")});
   const auto first = run_reason_stage(demo(), c, run.dir);
   EXPECT_EQ(first.requests, clusters);
@@ -339,7 +346,7 @@ TEST(VlmCheck, OneRequestInTheFormatOrAClearFailure) {
 }
 
 int cluster_count(const fs::path& run) {
-  return static_cast<int>(read_clusters(run / "clusters.json").size());
+  return static_cast<int>(association::read_clusters(run / "clusters.json").size());
 }
 
 int count_status(const std::vector<nlohmann::json>& recs, const std::string& status) {
@@ -570,8 +577,8 @@ TEST(ReasoningStage, CacheWriteFailureKeepsTheAnswer) {
 // warning; every other object is answered and the run completes.
 TEST(ReasoningStage, WorkerExceptionIsThatObjectsRecord) {
   TempRun run;
-  const auto observations = read_observations(run.dir / "observations.json");
-  const auto clusters = read_clusters(run.dir / "clusters.json");
+  const auto observations = association::read_observations(run.dir / "observations.json");
+  const auto clusters = association::read_clusters(run.dir / "clusters.json");
   const int broken_frame = observations.at(clusters.at(0).observations.at(0)).frame;
   const fs::path broken = run.dir / "masks" / fmt::format("{:06d}.json", broken_frame);
   io::write_file_atomic(broken, "{ not json");

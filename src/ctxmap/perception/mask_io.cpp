@@ -173,10 +173,6 @@ FrameMasks frame_masks_from_json(std::string_view text, const std::string& file,
   return f;
 }
 
-std::string frame_file_stem(int frame) {
-  return fmt::format("{:06d}", frame);
-}
-
 void write_frame_masks(const std::filesystem::path& path, const FrameMasks& frame) {
   io::write_file_atomic(path, frame_masks_to_json(frame));
 }

@@ -48,10 +48,6 @@ std::string frame_masks_to_json(const FrameMasks& frame);
 FrameMasks frame_masks_from_json(std::string_view text, const std::string& file,
                                  bool decode = true);
 
-// The name, without extension, of a frame's files in the run's per-frame directories
-// (masks/NNNNNN.json, correspondences/NNNNNN.csv): the frame index, six digits.
-std::string frame_file_stem(int frame);
-
 // Atomic: a reader never sees a half-written file.
 void write_frame_masks(const std::filesystem::path& path, const FrameMasks& frame);
 FrameMasks read_frame_masks(const std::filesystem::path& path, bool decode = true);

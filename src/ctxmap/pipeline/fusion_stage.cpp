@@ -2,7 +2,6 @@
 
 #include <chrono>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <unordered_map>
 
 #include "ctxmap/association/cluster_io.hpp"
@@ -19,6 +18,7 @@
 #include "ctxmap/io/poses_csv.hpp"
 #include "ctxmap/pipeline/eval_stage.hpp"
 #include "ctxmap/pipeline/ground_truth.hpp"
+#include "ctxmap/reasoning/record_io.hpp"
 #include "ctxmap/slam/map_export.hpp"
 #include "ctxmap/viz/map_figure.hpp"
 #include "ctxmap/viz/semantic_figure.hpp"
@@ -30,32 +30,10 @@ using nlohmann::json;
 
 namespace {
 
-struct Answer {
-  std::string class_name = "unknown";
-  core::Movability movability = core::Movability::kUnknown;
-  std::string explanation;
-};
-
-std::unordered_map<int, Answer> read_answers(const fs::path& path) {
-  std::unordered_map<int, Answer> out;
-  std::istringstream in(io::read_file(path));
-  int line_no = 0;
-  for (std::string line; std::getline(in, line);) {
-    ++line_no;
-    if (line.empty()) continue;
-    try {
-      const json r = json::parse(line);
-      Answer a;
-      a.class_name = r.at("object_class").get<std::string>();
-      a.movability = core::parse_movability(r.at("movability").get<std::string>())
-                         .value_or(core::Movability::kUnknown);
-      a.explanation = r.value("short_explanation", "");
-      out[r.at("cluster").get<int>()] = a;
-    } catch (const std::exception& e) {
-      throw core::Error(std::string("malformed reasoning record: ") + e.what(),
-                        {path.string(), line_no, ""});
-    }
-  }
+// The reasoning stage's answer for each cluster.
+std::unordered_map<int, reasoning::ParsedAnswer> read_answers(const fs::path& path) {
+  std::unordered_map<int, reasoning::ParsedAnswer> out;
+  for (auto& r : reasoning::read_records(path)) out[r.cluster] = std::move(r.answer);
   return out;
 }
 
@@ -64,14 +42,15 @@ bool same_class(const std::string& a, const std::string& b) {
 }
 
 // One object per cluster, with the reasoning stage's answer.
-std::vector<fusion::ObjectLabel> cluster_objects(const std::vector<association::Cluster>& clusters,
-                                                 const std::unordered_map<int, Answer>& answers) {
+std::vector<fusion::ObjectLabel> cluster_objects(
+    const std::vector<association::Cluster>& clusters,
+    const std::unordered_map<int, reasoning::ParsedAnswer>& answers) {
   std::vector<fusion::ObjectLabel> objects;
   for (const auto& c : clusters) {
     fusion::ObjectLabel o;
     o.instance = c.id;
     if (const auto it = answers.find(c.id); it != answers.end()) {
-      o.class_name = it->second.class_name;
+      o.class_name = it->second.object_class;
       o.movability = it->second.movability;
       o.explanation = it->second.explanation;
     }
@@ -121,12 +100,6 @@ void write_fuse_outputs(const fs::path& run, const std::vector<fusion::SemanticP
 }
 
 }  // namespace
-
-FuseStageSummary run_fuse_stage(const FusionStageConfig& config, const fs::path& run,
-                                const io::Recording* oracle, bool truth_attributes) {
-  return run_fuse_stage(config, association::ClusteringConfig{}, EvalStageConfig{}.tolerance_m, run,
-                        oracle, truth_attributes);
-}
 
 FuseStageSummary run_fuse_stage(const FusionStageConfig& config,
                                 const association::ClusteringConfig& clustering,

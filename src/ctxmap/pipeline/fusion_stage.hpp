@@ -72,10 +72,5 @@ FuseStageSummary run_fuse_stage(const FusionStageConfig& config,
                                 double truth_tolerance_m, const std::filesystem::path& run,
                                 const io::Recording* oracle = nullptr,
                                 bool truth_attributes = false);
-// moved: use the overload taking association's clustering config and eval.tolerance_m (this one
-// passes their defaults).
-FuseStageSummary run_fuse_stage(const FusionStageConfig& config, const std::filesystem::path& run,
-                                const io::Recording* oracle = nullptr,
-                                bool truth_attributes = false);
 
 }  // namespace ctxmap::pipeline

@@ -15,6 +15,7 @@
 #include "ctxmap/io/atomic_write.hpp"
 #include "ctxmap/io/map_server.hpp"
 #include "ctxmap/io/poses_csv.hpp"
+#include "ctxmap/io/recording_layout.hpp"
 #include "ctxmap/perception/correspondence.hpp"
 #include "ctxmap/perception/laser_points.hpp"
 #include "ctxmap/perception/map_points.hpp"
@@ -148,7 +149,7 @@ SegmentStageSummary write_segment_outputs(std::vector<KeyframeResult>& results,
   std::vector<perception::MaskQuality> qualities;
   perception::CorrespondenceStats before, after;
   for (KeyframeResult& r : results) {
-    const std::string stem = perception::frame_file_stem(r.frame);
+    const std::string stem = io::layout::frame_stem(r.frame);
     io::write_file_atomic(run / "masks" / (stem + ".json"), r.masks_json);
     io::write_file_atomic(run / "correspondences" / (stem + ".csv"), r.correspondences_csv);
     s.masks += r.mask_count;
@@ -189,14 +190,6 @@ bool splits_masks(const PerceptionConfig& config) {
   return config.split_masks == "on";
 }
 
-void write_observations(const fs::path& path, const std::vector<association::Observation>& obs) {
-  association::write_observations(path, obs);
-}
-
-std::vector<association::Observation> read_observations(const fs::path& path) {
-  return association::read_observations(path);
-}
-
 SegmentStageSummary run_segment_stage(const io::Recording& rec, const core::Trajectory& poses,
                                       const PerceptionConfig& config, const fs::path& run,
                                       double truth_tolerance_m) {
@@ -226,18 +219,6 @@ SegmentStageSummary run_segment_stage(const io::Recording& rec, const core::Traj
   SegmentStageSummary s = write_segment_outputs(results, kf_poses, config, run);
   s.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return s;
-}
-
-SegmentStageSummary run_segment_stage(const io::Recording& rec, const core::Trajectory& poses,
-                                      const PerceptionConfig& config, const fs::path& run) {
-  return run_segment_stage(rec, poses, config, run, EvalStageConfig{}.tolerance_m);
-}
-
-std::vector<association::Cluster> read_clusters(const fs::path& path, double* resolution) {
-  association::ClusterFileInfo info;
-  auto clusters = association::read_clusters(path, resolution ? &info : nullptr);
-  if (resolution) *resolution = info.resolution;
-  return clusters;
 }
 
 ClusterStageSummary run_cluster_stage(const AssociationConfig& config, const fs::path& run) {

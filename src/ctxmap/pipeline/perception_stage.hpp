@@ -127,21 +127,8 @@ struct ClusterStageSummary {
 SegmentStageSummary run_segment_stage(const io::Recording& recording, const core::Trajectory& poses,
                                       const PerceptionConfig& config,
                                       const std::filesystem::path& run, double truth_tolerance_m);
-// moved: use the overload taking eval.tolerance_m (this one passes EvalStageConfig's default).
-SegmentStageSummary run_segment_stage(const io::Recording& recording, const core::Trajectory& poses,
-                                      const PerceptionConfig& config,
-                                      const std::filesystem::path& run);
 // Reads run/observations.json, writes run/clusters.json (and metrics when labels are known).
 ClusterStageSummary run_cluster_stage(const AssociationConfig& config,
                                       const std::filesystem::path& run);
-
-// moved: use association::write_observations (association/observation_io.hpp)
-void write_observations(const std::filesystem::path& path,
-                        const std::vector<association::Observation>& observations);
-// moved: use association::read_observations (association/observation_io.hpp)
-std::vector<association::Observation> read_observations(const std::filesystem::path& path);
-// moved: use association::read_clusters (association/cluster_io.hpp)
-std::vector<association::Cluster> read_clusters(const std::filesystem::path& path,
-                                                double* resolution = nullptr);
 
 }  // namespace ctxmap::pipeline

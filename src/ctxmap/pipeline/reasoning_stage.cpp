@@ -9,10 +9,12 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 
+#include "ctxmap/association/cluster_io.hpp"
+#include "ctxmap/association/observation_io.hpp"
 #include "ctxmap/core/error.hpp"
 #include "ctxmap/core/progress.hpp"
-#include "ctxmap/core/worker_pool.hpp"
 #include "ctxmap/core/resources.hpp"
+#include "ctxmap/core/worker_pool.hpp"
 #include "ctxmap/io/atomic_write.hpp"
 #include "ctxmap/pipeline/perception_stage.hpp"
 #include "ctxmap/reasoning/answer_parser.hpp"
@@ -282,8 +284,9 @@ ReasonStageSummary run_reason_stage(const io::Recording& rec, const ReasoningCon
     throw core::Error("no clusters: run `ctxmap segment` and `ctxmap cluster` into it first",
                       {(run / "clusters.json").string(), 0, ""});
   const std::vector<association::Observation> observations =
-      read_observations(run / "observations.json");
-  const std::vector<association::Cluster> clusters = read_clusters(run / "clusters.json");
+      association::read_observations(run / "observations.json");
+  const std::vector<association::Cluster> clusters =
+      association::read_clusters(run / "clusters.json");
   StageContext ctx(rec, config, seams, cache_dir_of(config, run));
   prepare(ctx);
   ctx.views.emplace(rec, observations, run / "masks");

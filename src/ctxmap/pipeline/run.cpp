@@ -69,7 +69,9 @@ Stage slam_stage(const RunContext& c) {
 
 Stage segment_stage(const RunContext& c) {
   Stage s{"segment", {}, {"keyframes.csv", "observations.json"}, {"masks", "correspondences"}, {}};
-  s.inputs.config = section_yaml("perception", c.config.perception);
+  // eval.tolerance_m labels the map points with the ground truth (stage metrics, oracles).
+  s.inputs.config =
+      section_yaml("perception", c.config.perception) + section_yaml("eval", c.config.eval);
   s.inputs.run_files = {"poses.csv", "gm_points.csv"};
   // Ground truth labels the map points and the observations (stage metrics, oracles).
   s.inputs.recording_files =
@@ -82,7 +84,8 @@ Stage segment_stage(const RunContext& c) {
     }
     const auto poses = poses_for_frames(frames, io::read_trajectory(c.out / "poses.csv"),
                                         (c.out / "poses.csv").string());
-    const auto r = run_segment_stage(c.rec, poses, c.config.perception, c.out);
+    const auto r =
+        run_segment_stage(c.rec, poses, c.config.perception, c.out, c.config.eval.tolerance_m);
     json j = {{"keyframes", r.keyframes}, {"masks", r.masks}, {"observations", r.observations}};
     if (r.mask_quality) {
       j["mask_quality"] = *r.mask_quality;
@@ -128,8 +131,9 @@ Stage reason_stage(const RunContext& c) {
                     {"cache_hits", r.cache_hits},
                     {"requests", r.requests}}};
     if (r.failed > 0)
-      o.incomplete = fmt::format("{} of {} objects got no answer ({})", r.failed, r.objects,
-                                 r.stop_reason.empty() ? "reasoning.jsonl says why" : r.stop_reason);
+      o.incomplete =
+          fmt::format("{} of {} objects got no answer ({})", r.failed, r.objects,
+                      r.stop_reason.empty() ? "reasoning.jsonl says why" : r.stop_reason);
     return o;
   };
   return s;
@@ -144,7 +148,9 @@ Stage fuse_stage(const RunContext& c) {
           {}};
   const bool oracle = c.options.oracle_fusion;
   const bool truth_attributes = oracle && c.config.reasoning.backend.backend == "oracle";
+  // The association section's object-size limit bounds growing.
   s.inputs.config = section_yaml("fusion", c.config.fusion) +
+                    section_yaml("association", c.config.association) +
                     (oracle ? section_yaml("eval", c.config.eval) + "oracle: true\n" : "") +
                     (truth_attributes ? "truth attributes: true\n" : "");
   s.inputs.run_files = {"gm_points.csv",   "clusters.json", "observations.json",
@@ -155,7 +161,8 @@ Stage fuse_stage(const RunContext& c) {
   }
   s.run = [&c, oracle, truth_attributes] {
     const auto r =
-        run_fuse_stage(c.config.fusion, c.out, oracle ? &c.rec : nullptr, truth_attributes);
+        run_fuse_stage(c.config.fusion, c.config.association.clustering, c.config.eval.tolerance_m,
+                       c.out, oracle ? &c.rec : nullptr, truth_attributes);
     return StageOutcome{
         {{"points", r.points}, {"labelled_points", r.labelled_points}, {"objects", r.objects}}};
   };

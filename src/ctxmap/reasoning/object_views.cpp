@@ -4,6 +4,7 @@
 
 #include "ctxmap/core/error.hpp"
 #include "ctxmap/io/atomic_write.hpp"
+#include "ctxmap/io/recording_layout.hpp"
 #include "ctxmap/perception/mask_piece.hpp"
 #include "ctxmap/reasoning/sha256.hpp"
 
@@ -54,7 +55,7 @@ std::shared_ptr<const perception::FrameMasks> MaskStore::get(int frame) {
     if (auto it = frames_.find(frame); it != frames_.end()) return it->second;
   }
   auto masks = std::make_shared<const perception::FrameMasks>(
-      perception::read_frame_masks(dir_ / fmt::format("{:06d}.json", frame), false));
+      perception::read_frame_masks(dir_ / (io::layout::frame_stem(frame) + ".json"), false));
   std::lock_guard lock(mutex_);
   return frames_.try_emplace(frame, std::move(masks)).first->second;
 }
