@@ -48,7 +48,8 @@ ctxmap_test_module(apps EXCLUDE apps/install_test.cpp)
 # the loopback fake VLM (ctest -L install).
 add_executable(test_install apps/install_test.cpp)
 target_link_libraries(test_install PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)
-target_include_directories(test_install PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(test_install PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
+                           ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_compile_definitions(test_install PRIVATE
   CTXMAP_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   CTXMAP_BUILD_TREE="${PROJECT_BINARY_DIR}"

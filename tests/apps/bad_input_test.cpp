@@ -2,11 +2,8 @@
 // names the file and the field (or succeeds), never dies of a signal, and leaves no half-written
 // output. Each test mutates its own copy of one small simulated recording.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <algorithm>
-#include <array>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -16,6 +13,7 @@
 
 #include "ctxmap/io/atomic_write.hpp"
 #include "ctxmap/io/scan_file.hpp"
+#include "run_command.hpp"
 #include "temp_dir.hpp"
 
 namespace {
@@ -23,25 +21,13 @@ namespace {
 namespace fs = std::filesystem;
 using ctxmap::testing::TempDir;
 
-struct Result {
-  int code = -1;
-  bool signaled = false;
-  std::string out;  // stdout and stderr together
-};
+using Result = ctxmap::testing::CommandResult;  // out: stdout and stderr together
 
 // `shell_prefix` runs in the same shell first (e.g. "ulimit -f 1;"); exec keeps the shell from
 // turning a signal into an exit code.
 Result run(const std::string& args, const std::string& shell_prefix = "") {
-  const std::string cmd = shell_prefix + " exec " + CTXMAP_BINARY + " " + args + " 2>&1";
-  Result r;
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (!pipe) return r;
-  std::array<char, 4096> buf;
-  while (std::fgets(buf.data(), buf.size(), pipe)) r.out += buf.data();
-  const int status = pclose(pipe);
-  r.signaled = WIFSIGNALED(status);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+  return ctxmap::testing::run_command(shell_prefix + " exec " + CTXMAP_BINARY + " " + args +
+                                      " 2>&1");
 }
 
 // Exit 1, exactly one line, and every needle in it.

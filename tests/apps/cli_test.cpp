@@ -11,54 +11,29 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <array>
 #include <chrono>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
-#include <random>
 #include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "demo_recording.hpp"
+#include "run_command.hpp"
+#include "temp_dir.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int code = -1;
-  std::string out;  // stdout and stderr together
-};
+using ctxmap::testing::TempDir;
+using Result = ctxmap::testing::CommandResult;  // out: stdout and stderr together
 
 Result run(const std::string& args) {
-  const std::string cmd = std::string(CTXMAP_BINARY) + " " + args + " 2>&1";
-  Result r;
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (!pipe) return r;
-  std::array<char, 4096> buf;
-  while (std::fgets(buf.data(), buf.size(), pipe)) r.out += buf.data();
-  const int status = pclose(pipe);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+  return ctxmap::testing::run_command(std::string(CTXMAP_BINARY) + " " + args + " 2>&1");
 }
-
-struct TempDir {
-  TempDir() {
-    std::random_device rd;
-    path =
-        fs::temp_directory_path() / ("ctxmap-cli-" + std::to_string(rd()) + std::to_string(rd()));
-    fs::create_directories(path);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-  fs::path path;
-};
 
 // The command names `ctxmap --help` lists under its subcommands heading.
 std::vector<std::string> help_commands() {
@@ -108,34 +83,34 @@ TEST(Cli, ReadmeShowsEveryCommand) {
 }
 
 TEST(Cli, MalformedSceneFailsWithFileLineFieldAndLeavesNoOutput) {
-  TempDir tmp;
-  const fs::path scene = tmp.path / "broken.yaml";
+  TempDir tmp("cli");
+  const fs::path scene = tmp.path() / "broken.yaml";
   std::ofstream(scene) << "name: broken\nhall:\n  size_x: 20\n  size_y: -3\n"
                           "route: {waypoints: [{x: 1, y: 1}, {x: 2, y: 1}]}\n";
-  const fs::path out = tmp.path / "rec";
+  const fs::path out = tmp.path() / "rec";
   const Result r = run("simulate --scene " + scene.string() + " --out " + out.string());
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.out.find("broken.yaml:4: hall.size_y"), std::string::npos) << r.out;
   EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << "one line: " << r.out;
   EXPECT_FALSE(fs::exists(out));
-  for (const auto& e : fs::directory_iterator(tmp.path))
+  for (const auto& e : fs::directory_iterator(tmp.path()))
     EXPECT_EQ(e.path().filename().string().find("rec"), std::string::npos) << e.path();
 }
 
 TEST(Cli, UnknownSceneKeyIsAnError) {
-  TempDir tmp;
-  const fs::path scene = tmp.path / "typo.yaml";
+  TempDir tmp("cli");
+  const fs::path scene = tmp.path() / "typo.yaml";
   std::ofstream(scene)
       << "name: t\nroute:\n  sped: 0.4\n  waypoints: [{x: 1, y: 1}, {x: 2, y: 1}]\n";
   const Result r =
-      run("simulate --scene " + scene.string() + " --out " + (tmp.path / "o").string());
+      run("simulate --scene " + scene.string() + " --out " + (tmp.path() / "o").string());
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.out.find("typo.yaml:3: route.sped: unknown key"), std::string::npos) << r.out;
 }
 
 TEST(Cli, SimulateCheckAndOverviewOnASmallScene) {
-  TempDir tmp;
-  const fs::path scene = tmp.path / "small.yaml";
+  TempDir tmp("cli");
+  const fs::path scene = tmp.path() / "small.yaml";
   std::ofstream(scene) << R"(name: small
 hall: {size_x: 6, size_y: 5, height: 3}
 objects:
@@ -143,7 +118,7 @@ objects:
 robot: {camera: {width: 96, height: 72}}
 route: {waypoints: [{x: 1, y: 2.5}, {x: 2, y: 2.5}]}
 )";
-  const fs::path rec = tmp.path / "rec";
+  const fs::path rec = tmp.path() / "rec";
   Result r = run("simulate --scene " + scene.string() + " --out " + rec.string());
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("frames"), std::string::npos);
@@ -154,10 +129,10 @@ route: {waypoints: [{x: 1, y: 2.5}, {x: 2, y: 2.5}]}
   r = run("check --recording " + rec.string());
   EXPECT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("ground truth: "), std::string::npos);
-  const fs::path png = tmp.path / "plan.png";
+  const fs::path png = tmp.path() / "plan.png";
   EXPECT_EQ(run("overview --recording " + rec.string() + " --out " + png.string()).code, 0);
   EXPECT_GT(fs::file_size(png), 1000u);
-  const fs::path frame = tmp.path / "frame.png";
+  const fs::path frame = tmp.path() / "frame.png";
   EXPECT_EQ(run("overview --recording " + rec.string() + " --frame 0 --out " + frame.string()).code,
             0);
   EXPECT_TRUE(fs::exists(frame));
@@ -171,8 +146,8 @@ TEST(Cli, ConfigDefaultsAndCheck) {
   EXPECT_EQ(r.code, 0);
   EXPECT_NE(r.out.find("simulate:"), std::string::npos);
   EXPECT_NE(r.out.find("jpeg_quality: 92  #"), std::string::npos) << r.out;
-  TempDir tmp;
-  const fs::path cfg = tmp.path / "c.yaml";
+  TempDir tmp("cli");
+  const fs::path cfg = tmp.path() / "c.yaml";
   std::ofstream(cfg) << "simulate:\n  jpeg_quality: 80\n  image_fromat: png\n";
   r = run("config check " + cfg.string());
   EXPECT_EQ(r.code, 1);
@@ -192,8 +167,8 @@ TEST(Cli, MissingRecordingNamesThePath) {
 namespace {
 
 TEST(Cli, ConfigRangeErrorsNameTheLine) {
-  TempDir tmp;
-  const fs::path cfg = tmp.path / "c.yaml";
+  TempDir tmp("cli");
+  const fs::path cfg = tmp.path() / "c.yaml";
   std::ofstream(cfg) << "simulate:\n  jpeg_quality: 0\n";
   const Result r = run("config check " + cfg.string());
   EXPECT_EQ(r.code, 1);
@@ -208,34 +183,34 @@ namespace {
 TEST(Cli, SlamOnACarmenLogWritesTheMapAndEvaluates) {
   const fs::path log = fs::path(CTXMAP_SHARED_DATA_DIR) / "slam" / "csail" / "csail-noisy-odom.log";
   if (!fs::exists(log)) GTEST_SKIP() << "no shared data at " << log;
-  TempDir tmp;
-  Result r = run("slam --carmen " + log.string() + " --out " + (tmp.path / "run").string() +
+  TempDir tmp("cli");
+  Result r = run("slam --carmen " + log.string() + " --out " + (tmp.path() / "run").string() +
                  " --particles 10");
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("integrated"), std::string::npos) << r.out;
   for (const char* f :
        {"poses.csv", "gm_points.csv", "map.yaml", "map.pgm", "map.png", "slam_summary.json"})
-    EXPECT_TRUE(fs::exists(tmp.path / "run" / f)) << f;
+    EXPECT_TRUE(fs::exists(tmp.path() / "run" / f)) << f;
   const fs::path ref = log.parent_path() / "csail-reference.poses";
-  r = run("trajectory-eval --estimate " + (tmp.path / "run" / "poses.csv").string() +
-          " --reference " + ref.string() + " --json " + (tmp.path / "eval.json").string());
+  r = run("trajectory-eval --estimate " + (tmp.path() / "run" / "poses.csv").string() +
+          " --reference " + ref.string() + " --json " + (tmp.path() / "eval.json").string());
   EXPECT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("ATE"), std::string::npos) << r.out;
-  EXPECT_TRUE(fs::exists(tmp.path / "eval.json"));
+  EXPECT_TRUE(fs::exists(tmp.path() / "eval.json"));
 }
 
 TEST(Cli, SlamInputErrorsAreOneLine) {
-  TempDir tmp;
-  Result r = run("slam --out " + (tmp.path / "o").string());
+  TempDir tmp("cli");
+  Result r = run("slam --out " + (tmp.path() / "o").string());
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.out.find("exactly one of --recording and --carmen"), std::string::npos) << r.out;
-  const fs::path bad = tmp.path / "bad.log";
+  const fs::path bad = tmp.path() / "bad.log";
   std::ofstream(bad) << "FLASER 3 1.0 2.0\n";
-  r = run("slam --carmen " + bad.string() + " --out " + (tmp.path / "o").string());
+  r = run("slam --carmen " + bad.string() + " --out " + (tmp.path() / "o").string());
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.out.find("bad.log:1"), std::string::npos) << r.out;
-  EXPECT_FALSE(fs::exists(tmp.path / "o"));
-  r = run("slam --carmen " + bad.string() + " --oracle --out " + (tmp.path / "o").string());
+  EXPECT_FALSE(fs::exists(tmp.path() / "o"));
+  r = run("slam --carmen " + bad.string() + " --oracle --out " + (tmp.path() / "o").string());
   EXPECT_NE(r.code, 0);
 }
 
@@ -275,12 +250,12 @@ class SilentServer {
 // asks a VLM that never answers, so once stages/cluster.json appears the process can only be
 // inside the reason stage: no guess about how long any stage takes.
 TEST(Cli, RunKilledMidwayResumesWithoutRedoingCompletedStages) {
-  TempDir dir;
+  TempDir dir("cli");
   SilentServer vlm;
   ASSERT_GT(vlm.port(), 0);
   const std::string rec = ctxmap::testing::demo_recording().string();
-  const fs::path out = dir.path / "run";
-  const fs::path config = dir.path / "silent_vlm.yaml";
+  const fs::path out = dir.path() / "run";
+  const fs::path config = dir.path() / "silent_vlm.yaml";
   std::ofstream(config) << "reasoning:\n  max_in_flight: 1\n  backend:\n    backend: openai\n"
                         << "    model: silent\n    api_key_env: CTXMAP_TEST_SILENT_KEY\n"
                         << "    base_url: http://127.0.0.1:" << vlm.port() << "/v1\n"

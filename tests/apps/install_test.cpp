@@ -4,20 +4,18 @@
 // installed prompts. Taking the installed prompts away must fail naming the installed path, never
 // fall back to the checkout this test was built from.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
-#include <array>
-#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <random>
 #include <sstream>
 #include <string>
 
 #include "reasoning/fake_vlm_server.hpp"
+#include "run_command.hpp"
+#include "temp_dir.hpp"
 
 namespace {
 
@@ -25,37 +23,13 @@ namespace fs = std::filesystem;
 using ctxmap::reasoning::testing::FakeStep;
 using ctxmap::reasoning::testing::FakeVlmServer;
 
-struct Result {
-  int code = -1;
-  std::string out;  // stdout and stderr together
-};
+using ctxmap::testing::TempDir;
+using Result = ctxmap::testing::CommandResult;  // out: stdout and stderr together
 
 // Runs a shell command line in `cwd`.
 Result sh(const fs::path& cwd, const std::string& command) {
-  const std::string line = "cd '" + cwd.string() + "' && " + command + " 2>&1";
-  Result r;
-  FILE* pipe = popen(line.c_str(), "r");
-  if (!pipe) return r;
-  std::array<char, 4096> buf;
-  while (std::fgets(buf.data(), buf.size(), pipe)) r.out += buf.data();
-  const int status = pclose(pipe);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+  return ctxmap::testing::run_command("cd '" + cwd.string() + "' && " + command + " 2>&1");
 }
-
-struct TempDir {
-  TempDir() {
-    std::random_device rd;
-    path = fs::temp_directory_path() /
-           ("ctxmap-install-" + std::to_string(rd()) + std::to_string(rd()));
-    fs::create_directories(path);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-  fs::path path;
-};
 
 // The cmake this build was configured with, else the one on PATH; empty when there is none.
 std::string find_cmake() {
@@ -78,11 +52,12 @@ std::string answer(const std::string& cls, const std::string& movability) {
 TEST(Install, InstalledBinaryReasonsWithItsOwnPrompts) {
   const std::string cmake = find_cmake();
   if (cmake.empty()) GTEST_SKIP() << "cmake not found";
-  TempDir tmp;
-  ASSERT_FALSE(inside(tmp.path, CTXMAP_BUILD_TREE)) << "the prefix must lie outside the build tree";
-  const fs::path staged = tmp.path / "staged";
-  Result r = sh(tmp.path, "'" + cmake + "' --install '" CTXMAP_BUILD_TREE "' --prefix '" +
-                              staged.string() + "'");
+  const TempDir tmp("install");
+  ASSERT_FALSE(inside(tmp.path(), CTXMAP_BUILD_TREE))
+      << "the prefix must lie outside the build tree";
+  const fs::path staged = tmp.path() / "staged";
+  Result r = sh(tmp.path(), "'" + cmake + "' --install '" CTXMAP_BUILD_TREE "' --prefix '" +
+                                staged.string() + "'");
   ASSERT_EQ(r.code, 0) << r.out;
   for (const char* f :
        {"bin/ctxmap", "share/ctxmap/prompts/ontology.yaml", "share/ctxmap/prompts/direct_json.txt",
@@ -90,11 +65,11 @@ TEST(Install, InstalledBinaryReasonsWithItsOwnPrompts) {
         "share/ctxmap/docs/architecture.md", "share/doc/ctxmap/LICENSE"})
     EXPECT_TRUE(fs::exists(staged / f)) << f;
   // A relocated tree: nothing may depend on the prefix it was installed to.
-  const fs::path prefix = tmp.path / "moved";
+  const fs::path prefix = tmp.path() / "moved";
   fs::rename(staged, prefix);
   const std::string ctxmap = (prefix / "bin" / "ctxmap").string();
   ::unsetenv("CTXMAP_SHARE_DIR");
-  const fs::path work = tmp.path / "elsewhere";
+  const fs::path work = tmp.path() / "elsewhere";
   fs::create_directories(work);
 
   std::ofstream(work / "small.yaml") << R"(name: small

@@ -4,27 +4,19 @@
 
 #include <filesystem>
 #include <fstream>
-#include <random>
 #include <string>
 
 #include "ctxmap/association/free_space.hpp"
 #include "ctxmap/core/error.hpp"
 #include "ctxmap/io/map_server.hpp"
+#include "temp_dir.hpp"
 
 namespace ctxmap::association {
 namespace {
 
 namespace fs = std::filesystem;
 
-struct TempDir {
-  fs::path dir;
-  TempDir() {
-    std::random_device rd;
-    dir = fs::temp_directory_path() / ("ctxmap-cluster-io-" + std::to_string(rd()));
-    fs::create_directories(dir);
-  }
-  ~TempDir() { fs::remove_all(dir); }
-};
+using ctxmap::testing::TempDir;
 
 template <class F>
 std::string error_of(F&& read) {
@@ -42,7 +34,7 @@ const char* kHeader =
     "\"iou_threshold\": 0.3, ";
 
 TEST(ClusterIo, RoundTripsClustersAndHeader) {
-  TempDir t;
+  TempDir t("cluster-io");
   std::vector<Observation> obs(3);
   obs[0].frame = 4, obs[0].mask = 1, obs[0].points = {{1.0, 1.0}, {3.0, 1.0}};
   obs[1].id = 1, obs[1].frame = 5, obs[1].points = {{2.0, 4.0}};
@@ -56,9 +48,9 @@ TEST(ClusterIo, RoundTripsClustersAndHeader) {
   Cluster b;
   b.id = 2;
   b.observations = {2};
-  write_clusters(t.dir / "clusters.json", {a, b}, obs, {"iou", 0.3, 0.05});
+  write_clusters(t.path() / "clusters.json", {a, b}, obs, {"iou", 0.3, 0.05});
   ClusterFileInfo info;
-  const auto back = read_clusters(t.dir / "clusters.json", &info);
+  const auto back = read_clusters(t.path() / "clusters.json", &info);
   EXPECT_EQ(info.backend, "iou");
   EXPECT_DOUBLE_EQ(info.iou_threshold, 0.3);
   EXPECT_DOUBLE_EQ(info.resolution, 0.05);
@@ -70,15 +62,15 @@ TEST(ClusterIo, RoundTripsClustersAndHeader) {
   EXPECT_EQ(back[1].observations, b.observations);
   EXPECT_TRUE(back[1].footprint.empty());
   // The centroid is the mean of the members' points.
-  std::ifstream in(t.dir / "clusters.json");
+  std::ifstream in(t.path() / "clusters.json");
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_NE(text.find("\"centroid\": [\n        2.0,\n        2.0\n      ]"), std::string::npos)
       << text;
 }
 
 TEST(ClusterIo, BadInputNamesFileAndEntry) {
-  TempDir t;
-  const fs::path path = t.dir / "clusters.json";
+  TempDir t("cluster-io");
+  const fs::path path = t.path() / "clusters.json";
   std::ofstream(path) << kHeader
                       << "\"resolution\": 0.05, \"clusters\": [{\"id\": 1, \"members\": []}, "
                          "{\"id\": 2, \"members\": [{\"frame\": 1}]}]}";
@@ -101,7 +93,7 @@ TEST(ClusterIo, BadInputNamesFileAndEntry) {
 }
 
 TEST(ClusterIo, MetricsRoundTripAndBadKeyIsNamed) {
-  TempDir t;
+  TempDir t("cluster-io");
   ClusterMetrics m;
   m.purity = 0.875;
   m.completeness = 0.5;
@@ -110,8 +102,8 @@ TEST(ClusterIo, MetricsRoundTripAndBadKeyIsNamed) {
   m.instances_recovered = 7;
   m.instances_exactly_one_cluster = 6;
   m.instances_seen_twice = 5;
-  write_cluster_metrics(t.dir / "cluster_metrics.json", "iou", m);
-  const ClusterMetrics back = read_cluster_metrics(t.dir / "cluster_metrics.json");
+  write_cluster_metrics(t.path() / "cluster_metrics.json", "iou", m);
+  const ClusterMetrics back = read_cluster_metrics(t.path() / "cluster_metrics.json");
   EXPECT_DOUBLE_EQ(back.purity, 0.875);
   EXPECT_DOUBLE_EQ(back.completeness, 0.5);
   EXPECT_EQ(back.clusters, 9);
@@ -119,10 +111,11 @@ TEST(ClusterIo, MetricsRoundTripAndBadKeyIsNamed) {
   EXPECT_EQ(back.instances_recovered, 7);
   EXPECT_EQ(back.instances_exactly_one_cluster, 6);
   EXPECT_EQ(back.instances_seen_twice, 5);
-  std::ofstream(t.dir / "cluster_metrics.json")
+  std::ofstream(t.path() / "cluster_metrics.json")
       << "{\"format\": \"ctxmap-cluster-metrics\", \"format_version\": 1, \"purity\": 1, "
          "\"completeness\": \"x\"}";
-  const std::string what = error_of([&] { read_cluster_metrics(t.dir / "cluster_metrics.json"); });
+  const std::string what =
+      error_of([&] { read_cluster_metrics(t.path() / "cluster_metrics.json"); });
   EXPECT_NE(what.find("cluster_metrics.json"), std::string::npos) << what;
   EXPECT_NE(what.find("completeness"), std::string::npos) << what;
 }

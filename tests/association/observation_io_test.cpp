@@ -5,25 +5,17 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
-#include <random>
 #include <string>
 
 #include "ctxmap/core/error.hpp"
+#include "temp_dir.hpp"
 
 namespace ctxmap::association {
 namespace {
 
 namespace fs = std::filesystem;
 
-struct TempDir {
-  fs::path dir;
-  TempDir() {
-    std::random_device rd;
-    dir = fs::temp_directory_path() / ("ctxmap-obs-io-" + std::to_string(rd()));
-    fs::create_directories(dir);
-  }
-  ~TempDir() { fs::remove_all(dir); }
-};
+using ctxmap::testing::TempDir;
 
 // The error's text, or a failure when nothing was thrown.
 std::string error_of(const fs::path& path) {
@@ -37,7 +29,7 @@ std::string error_of(const fs::path& path) {
 }
 
 TEST(ObservationIo, RoundTripsEveryField) {
-  TempDir t;
+  TempDir t("obs-io");
   Observation whole, piece;
   whole.frame = 7;
   whole.mask = 2;
@@ -47,8 +39,8 @@ TEST(ObservationIo, RoundTripsEveryField) {
   piece.id = 1;
   piece.columns = {40, 90};
   piece.points = {{3.0, 4.0}};
-  write_observations(t.dir / "observations.json", {whole, piece});
-  const auto back = read_observations(t.dir / "observations.json");
+  write_observations(t.path() / "observations.json", {whole, piece});
+  const auto back = read_observations(t.path() / "observations.json");
   ASSERT_EQ(back.size(), 2u);
   EXPECT_EQ(back[0].id, 0);
   EXPECT_EQ(back[0].frame, 7);
@@ -60,7 +52,7 @@ TEST(ObservationIo, RoundTripsEveryField) {
   EXPECT_EQ(back[1].id, 1);
   EXPECT_FALSE(back[1].viewpoint.allFinite());  // unknown stays unknown
   EXPECT_EQ(back[1].columns, (std::array<int, 2>{40, 90}));
-  std::ifstream in(t.dir / "observations.json");
+  std::ifstream in(t.path() / "observations.json");
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_NE(text.find("\"format_version\":" + std::to_string(kObservationsFormatVersion)),
             std::string::npos);
@@ -68,13 +60,13 @@ TEST(ObservationIo, RoundTripsEveryField) {
 
 // Version 1 (no viewpoints) and 2 (no pieces) files are still read.
 TEST(ObservationIo, ReadsOlderVersions) {
-  TempDir t;
+  TempDir t("obs-io");
   for (int version : {1, 2}) {
-    std::ofstream(t.dir / "old.json")
+    std::ofstream(t.path() / "old.json")
         << "{\"format\": \"ctxmap-observations\", \"format_version\": " << version
         << ", \"observations\": [{\"id\": 0, \"frame\": 3, \"mask\": 1, \"gt_instance\": -1, "
            "\"points\": [[1, 2]]}]}";
-    const auto back = read_observations(t.dir / "old.json");
+    const auto back = read_observations(t.path() / "old.json");
     ASSERT_EQ(back.size(), 1u) << version;
     EXPECT_EQ(back[0].frame, 3);
     EXPECT_EQ(back[0].points, (std::vector<core::Vec2>{{1.0, 2.0}}));
@@ -82,8 +74,8 @@ TEST(ObservationIo, ReadsOlderVersions) {
 }
 
 TEST(ObservationIo, BadInputNamesFileAndEntry) {
-  TempDir t;
-  const fs::path path = t.dir / "observations.json";
+  TempDir t("obs-io");
+  const fs::path path = t.path() / "observations.json";
   std::ofstream(path) << "{\"format\": \"ctxmap-observations\", \"format_version\": 3, "
                          "\"observations\": [{\"id\": 0, \"frame\": 0, \"mask\": 0, "
                          "\"gt_instance\": -1, \"points\": []}, {\"id\": 1}]}";

@@ -1,7 +1,6 @@
 #include "ctxmap/core/config_fields.hpp"
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <array>
 #include <filesystem>
@@ -12,6 +11,7 @@
 #include <vector>
 
 #include "ctxmap/core/error.hpp"
+#include "temp_dir.hpp"
 
 namespace ctxmap::core {
 namespace {
@@ -285,22 +285,15 @@ TEST(ConfigFields, WriterReaderRoundTrip) {
   EXPECT_EQ(dback, d);
 }
 
+// A config file holding `text`, in a temporary directory removed with it.
 class TempFile {
  public:
-  explicit TempFile(const std::string& text) {
-    static int counter = 0;
-    path_ =
-        std::filesystem::temp_directory_path() / ("ctxmap-core-cfg-" + std::to_string(::getpid()) +
-                                                  "-" + std::to_string(counter++) + ".yaml");
-    std::ofstream(path_) << text;
-  }
-  ~TempFile() { std::filesystem::remove(path_); }
-  TempFile(const TempFile&) = delete;
-  TempFile& operator=(const TempFile&) = delete;
-  std::string path() const { return path_.string(); }
+  explicit TempFile(const std::string& text) { std::ofstream(file_) << text; }
+  std::string path() const { return file_.string(); }
 
  private:
-  std::filesystem::path path_;
+  ctxmap::testing::TempDir dir_{"core-cfg"};
+  std::filesystem::path file_ = dir_ / "config.yaml";
 };
 
 TEST(ConfigFields, LoadYamlFile) {

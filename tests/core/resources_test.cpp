@@ -1,12 +1,12 @@
 #include "ctxmap/core/resources.hpp"
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cstdlib>
 #include <fstream>
 
 #include "ctxmap/core/error.hpp"
+#include "temp_dir.hpp"
 
 namespace ctxmap::core {
 namespace {
@@ -16,15 +16,6 @@ namespace fs = std::filesystem;
 // A fake filesystem layout per test: an install prefix, a build tree and a source tree.
 class ResourcesTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    root_ = fs::temp_directory_path() /
-            ("ctxmap_resources_" + std::to_string(::getpid()) + "_" +
-             ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(root_);
-    fs::create_directories(root_);
-  }
-  void TearDown() override { fs::remove_all(root_); }
-
   fs::path make_dir(const fs::path& rel) {
     fs::create_directories(root_ / rel);
     return root_ / rel;
@@ -35,7 +26,8 @@ class ResourcesTest : public ::testing::Test {
     return root_ / rel;
   }
 
-  fs::path root_;
+  ctxmap::testing::TempDir tmp_{"resources"};
+  const fs::path root_ = tmp_.path();
 };
 
 TEST_F(ResourcesTest, InstalledLayoutIsFoundNextToTheExecutable) {

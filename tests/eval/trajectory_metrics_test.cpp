@@ -1,7 +1,6 @@
 #include "ctxmap/eval/trajectory_metrics.hpp"
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -12,6 +11,7 @@
 #include "ctxmap/core/error.hpp"
 #include "ctxmap/io/carmen.hpp"
 #include "ctxmap/io/poses_csv.hpp"
+#include "temp_dir.hpp"
 
 namespace ctxmap::eval {
 namespace {
@@ -41,10 +41,6 @@ std::vector<Relation> consecutive_relations(const core::Trajectory& truth) {
     r.push_back({static_cast<double>(i), static_cast<double>(i + 1),
                  core::relative(truth[i].pose, truth[i + 1].pose)});
   return r;
-}
-
-fs::path temp_file(const std::string& name) {
-  return fs::temp_directory_path() / ("ctxmap-eval-" + std::to_string(::getpid()) + "-" + name);
 }
 
 TEST(Relations, EstimateEqualToTruthScoresZero) {
@@ -147,7 +143,8 @@ TEST(TimedTrajectory, SortsAndDropsDuplicateStamps) {
 }
 
 TEST(ReadRelations, AppliesTimeOffsetAndUsesYaw) {
-  const fs::path p = temp_file("rel.txt");
+  const ctxmap::testing::TempDir tmp("eval");
+  const fs::path p = tmp / "rel.txt";
   {
     std::ofstream f(p);
     f << "# t1 t2 dx dy dz roll pitch yaw\n"
@@ -176,7 +173,6 @@ TEST(ReadRelations, AppliesTimeOffsetAndUsesYaw) {
     f << "1 2 0 0 0 0 0\n";
   }
   EXPECT_THROW(read_relations(p), core::Error);
-  fs::remove(p);
 }
 
 TEST(Ate, RotatedAndTranslatedCopyAlignsToZero) {

@@ -1,7 +1,6 @@
 #include "ctxmap/fusion/map_io.hpp"
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -9,19 +8,14 @@
 
 #include "ctxmap/core/error.hpp"
 #include "ctxmap/io/atomic_write.hpp"
+#include "temp_dir.hpp"
 
 namespace ctxmap::fusion {
 namespace {
 
 namespace fs = std::filesystem;
 
-fs::path temp_dir(const std::string& name) {
-  const fs::path d =
-      fs::temp_directory_path() / ("ctxmap_map_io_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+using ctxmap::testing::TempDir;
 
 SemanticPoint point(double x, double y, const std::string& cls, int inst, core::Movability m) {
   SemanticPoint p;
@@ -47,7 +41,7 @@ TEST(ClassTable, UnlabeledFirstThenSortedNames) {
 }
 
 TEST(SemanticPly, HeaderAndRowsParseBack) {
-  const fs::path dir = temp_dir("ply");
+  const TempDir dir("map-io-ply");
   const auto pts = sample();
   const auto table = class_table(pts);
   write_semantic_ply(dir / "semantic_map.ply", pts, table);
@@ -116,11 +110,10 @@ TEST(SemanticPly, HeaderAndRowsParseBack) {
   // A class missing from the table is an error naming the file, and nothing is written.
   EXPECT_THROW(write_semantic_ply(dir / "bad.ply", pts, {"unlabeled", "shelf"}), core::Error);
   EXPECT_FALSE(fs::exists(dir / "bad.ply"));
-  fs::remove_all(dir);
 }
 
 TEST(SemanticCsv, RoundTripWithCommaInClassName) {
-  const fs::path dir = temp_dir("csv");
+  const TempDir dir("map-io-csv");
   const auto pts = sample();
   write_semantic_csv(dir / "semantic_map.csv", pts);
   const std::string text = io::read_file(dir / "semantic_map.csv");
@@ -142,11 +135,10 @@ TEST(SemanticCsv, RoundTripWithCommaInClassName) {
     EXPECT_EQ(e.location().line, 2);
     EXPECT_NE(std::string(e.what()).find("flying"), std::string::npos) << e.what();
   }
-  fs::remove_all(dir);
 }
 
 TEST(ObjectsJson, RoundTrip) {
-  const fs::path dir = temp_dir("json");
+  const TempDir dir("map-io-json");
   ObjectSummary a;
   a.instance = 4;
   a.class_name = "pallet \"euro\"";
@@ -194,7 +186,6 @@ TEST(ObjectsJson, RoundTrip) {
   }
   io::write_file_atomic(dir / "garbage.json", "{not json");
   EXPECT_THROW(read_objects_json(dir / "garbage.json"), core::Error);
-  fs::remove_all(dir);
 }
 
 }  // namespace

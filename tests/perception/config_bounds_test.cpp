@@ -9,21 +9,12 @@
 #include "ctxmap/perception/keyframes.hpp"
 #include "ctxmap/perception/projection.hpp"
 #include "ctxmap/perception/segmenter.hpp"
+#include "yaml_error.hpp"
 
 namespace ctxmap::perception {
 namespace {
 
-template <class T>
-std::string yaml_error(const std::string& text) {
-  T config;
-  try {
-    core::read_yaml(YAML::Load(text), config, "cfg.yaml");
-  } catch (const core::Error& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "accepted: " << text;
-  return {};
-}
+using ctxmap::testing::yaml_error;
 
 TEST(PerceptionConfigBounds, SegmenterKeys) {
   for (const auto& [text, where] : std::vector<std::pair<std::string, std::string>>{

@@ -1,6 +1,5 @@
 // RLE and per-frame mask files.
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -10,6 +9,7 @@
 #include "ctxmap/core/error.hpp"
 #include "ctxmap/io/atomic_write.hpp"
 #include "ctxmap/perception/mask_io.hpp"
+#include "temp_dir.hpp"
 
 namespace ctxmap::perception {
 namespace {
@@ -60,8 +60,7 @@ TEST(SegmenterRle, BadCountsAreAnError) {
 }
 
 TEST(SegmenterMaskIo, FileRoundTripAndErrorsNameField) {
-  const fs::path dir = fs::temp_directory_path() / ("ctxmap-mask-io-" + std::to_string(getpid()));
-  fs::create_directories(dir);
+  const ctxmap::testing::TempDir dir("mask-io");
   cv::Mat a = cv::Mat::zeros(30, 40, CV_8UC1);
   cv::rectangle(a, cv::Rect(5, 6, 10, 7), cv::Scalar(255), cv::FILLED);
   cv::Mat b = cv::Mat::zeros(30, 40, CV_8UC1);
@@ -104,7 +103,6 @@ TEST(SegmenterMaskIo, FileRoundTripAndErrorsNameField) {
     EXPECT_EQ(e.location().field, "height");
   }
   EXPECT_THROW(frame_masks_from_json("{not json", "x.json"), core::Error);
-  fs::remove_all(dir);
 }
 
 }  // namespace

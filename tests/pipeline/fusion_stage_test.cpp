@@ -8,22 +8,12 @@
 #include "ctxmap/core/config_fields.hpp"
 #include "ctxmap/core/error.hpp"
 #include "ctxmap/pipeline/eval_stage.hpp"
+#include "yaml_error.hpp"
 
 namespace ctxmap::pipeline {
 namespace {
 
-// read_yaml's error for the document, or a failure when it reads fine.
-template <class T>
-std::string yaml_error(const std::string& text) {
-  T config;
-  try {
-    core::read_yaml(YAML::Load(text), config, "cfg.yaml");
-  } catch (const core::Error& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "accepted: " << text;
-  return {};
-}
+using ctxmap::testing::yaml_error;
 
 TEST(FusionStageConfig, BadValuesNameFileLineAndKey) {
   for (const auto& [text, where] : std::vector<std::pair<std::string, std::string>>{

@@ -10,7 +10,6 @@
 #include <iostream>
 #include <map>
 #include <numbers>
-#include <random>
 #include <set>
 
 #include "ctxmap/association/observation_io.hpp"
@@ -20,21 +19,22 @@
 #include "ctxmap/pipeline/slam_stage.hpp"
 #include "ctxmap/slam/input.hpp"
 #include "demo_recording.hpp"
+#include "temp_dir.hpp"
 #include "true_trajectory.hpp"
 
 namespace ctxmap::pipeline {
 namespace {
 
 namespace fs = std::filesystem;
+using ctxmap::testing::TempDir;
 
 constexpr double kTolerance = EvalStageConfig{}.tolerance_m;
 
-// A fresh run directory holding the SLAM stage's artifacts made from the true poses, as
+// A fresh run directory in `tmp` holding the SLAM stage's artifacts made from the true poses, as
 // `ctxmap slam --oracle` leaves them (map points, occupancy grid).
 fs::path oracle_slam_run(const io::Recording& rec, const core::Trajectory& poses,
-                         const std::string& prefix) {
-  std::random_device rd;
-  const fs::path run = fs::temp_directory_path() / (prefix + std::to_string(rd()));
+                         const TempDir& tmp) {
+  const fs::path run = tmp / "run";
   SlamStageOptions so;
   so.source = PoseSource::kOracle;
   so.ground_truth = poses;
@@ -78,8 +78,8 @@ TEST(PerceptionStage, OracleMasksAndPosesGivePureClusters) {
   const core::Trajectory poses = ctxmap::testing::true_trajectory(rec);
   PerceptionConfig pc;
   pc.segmentation.backend = "oracle";
-  std::random_device rd;
-  const fs::path run = fs::temp_directory_path() / ("ctxmap-perception-" + std::to_string(rd()));
+  const TempDir tmp("perception");
+  const fs::path run = tmp / "run";
   const SegmentStageSummary s = run_segment_stage(rec, poses, pc, run, kTolerance);
   const auto [fewest, most] = keyframe_bounds(rec, poses, pc.keyframes);
   EXPECT_GE(s.keyframes, fewest);
@@ -121,7 +121,6 @@ TEST(PerceptionStage, OracleMasksAndPosesGivePureClusters) {
   EXPECT_EQ(o.clusters, o.metrics->instances_recovered);
   EXPECT_EQ(o.metrics->instances_exactly_one_cluster, o.metrics->instances_seen_twice);
   EXPECT_DOUBLE_EQ(o.metrics->purity, 1.0);
-  fs::remove_all(run);
 }
 
 // The SLAM map's points, projected into every keyframe, label what a keyframe's own scan missed
@@ -130,7 +129,8 @@ TEST(PerceptionStage, OracleMasksAndPosesGivePureClusters) {
 TEST(PerceptionStage, MapPointsAddObservationsKeepClustersPure) {
   const io::Recording rec = io::Recording::open(ctxmap::testing::demo_recording());
   const core::Trajectory poses = ctxmap::testing::true_trajectory(rec);
-  const fs::path run = oracle_slam_run(rec, poses, "ctxmap-mappoints-");
+  const TempDir tmp("mappoints");
+  const fs::path run = oracle_slam_run(rec, poses, tmp);
   auto points_and_metrics = [&](bool map_points) {
     PerceptionConfig pc;
     pc.segmentation.backend = "oracle";
@@ -151,7 +151,6 @@ TEST(PerceptionStage, MapPointsAddObservationsKeepClustersPure) {
   // Measured 20 of 21 against 21: more points per mask let one small instance's observations join
   // its neighbour's; more than one would be a regression.
   EXPECT_GE(map_metrics.instances_recovered, scan_metrics.instances_recovered - 1);
-  fs::remove_all(run);
 }
 
 // Masks that bleed past an object's edge cover the wall behind it, and the map's wall points
@@ -161,7 +160,8 @@ TEST(PerceptionStage, MapPointsAddObservationsKeepClustersPure) {
 TEST(PerceptionStage, PointsBehindAMasksObjectDoNotJoinIt) {
   const io::Recording rec = io::Recording::open(ctxmap::testing::demo_recording());
   const core::Trajectory poses = ctxmap::testing::true_trajectory(rec);
-  const fs::path run = oracle_slam_run(rec, poses, "ctxmap-reach-");
+  const TempDir tmp("reach");
+  const fs::path run = oracle_slam_run(rec, poses, tmp);
   auto void_and_object_points = [&](double margin) {
     PerceptionConfig pc;
     pc.behind_object_margin = margin;
@@ -181,7 +181,6 @@ TEST(PerceptionStage, PointsBehindAMasksObjectDoNotJoinIt) {
   // Regression bounds against the measured values above.
   EXPECT_LT(walls_after, walls_before * 17 / 20);
   EXPECT_GT(objects_after, objects_before * 97 / 100);
-  fs::remove_all(run);
 }
 
 // A mask whose points fall apart in the map becomes pieces: observations of the same mask, each
@@ -190,7 +189,8 @@ TEST(PerceptionStage, PointsBehindAMasksObjectDoNotJoinIt) {
 TEST(PerceptionStage, MasksWhosePointsFallApartArePieces) {
   const io::Recording rec = io::Recording::open(ctxmap::testing::demo_recording());
   const core::Trajectory poses = ctxmap::testing::true_trajectory(rec);
-  const fs::path run = oracle_slam_run(rec, poses, "ctxmap-pieces-");
+  const TempDir tmp("pieces");
+  const fs::path run = oracle_slam_run(rec, poses, tmp);
   // Observations mixing two instances (by the ground truth of their points).
   auto mixed_observations = [&](bool split) {
     PerceptionConfig pc;
@@ -243,7 +243,6 @@ TEST(PerceptionStage, MasksWhosePointsFallApartArePieces) {
             << mixed_whole << " -> " << mixed_pieces << "\n";
   // Regression bound; measured 2026-12-16: 180 masks split, mixing observations 83 -> 64.
   EXPECT_GT(split_masks, 10);
-  fs::remove_all(run);
 }
 
 // Both stages check their config before reading anything: a struct built in code fails as a file

@@ -12,7 +12,6 @@
 #include <fstream>
 #include <mutex>
 #include <opencv2/imgcodecs.hpp>
-#include <random>
 #include <set>
 #include <sstream>
 
@@ -24,6 +23,7 @@
 #include "ctxmap/pipeline/perception_stage.hpp"
 #include "demo_recording.hpp"
 #include "reasoning/fake_vlm_server.hpp"
+#include "temp_dir.hpp"
 #include "true_trajectory.hpp"
 
 namespace ctxmap::pipeline {
@@ -34,12 +34,13 @@ using reasoning::testing::FakeStep;
 using reasoning::testing::FakeVlmServer;
 
 // Segment (oracle masks, ground-truth poses) and cluster once; each test copies the result.
+// The run lies in a subdirectory of a temporary directory removed when the test program exits.
 const fs::path& perception_run() {
+  static const ctxmap::testing::TempDir base("reason-base");
   static const fs::path run = [] {
     const io::Recording rec = io::Recording::open(ctxmap::testing::demo_recording());
     const core::Trajectory poses = ctxmap::testing::true_trajectory(rec);
-    std::random_device rd;
-    const fs::path dir = fs::temp_directory_path() / ("ctxmap-reason-base-" + std::to_string(rd()));
+    const fs::path dir = base / "run";
     PerceptionConfig pc;
     pc.segmentation.backend = "oracle";
     run_segment_stage(rec, poses, pc, dir, EvalStageConfig{}.tolerance_m);
@@ -49,17 +50,9 @@ const fs::path& perception_run() {
   return run;
 }
 
-struct TempRun {
-  fs::path dir;
-  TempRun() {
-    std::random_device rd;
-    dir = fs::temp_directory_path() / ("ctxmap-reason-" + std::to_string(rd()));
-    fs::copy(perception_run(), dir, fs::copy_options::recursive);
-  }
-  ~TempRun() {
-    std::error_code ec;
-    fs::remove_all(dir, ec);
-  }
+// A copy of perception_run() in a temporary directory of its own, removed with it.
+struct TempRun : ctxmap::testing::TempDir {
+  TempRun() : TempDir("reason") { fs::copy(perception_run(), path(), fs::copy_options::recursive); }
 };
 
 std::vector<nlohmann::json> records(const fs::path& run) {
@@ -96,10 +89,10 @@ TEST(ReasoningStage, OracleAnswersGroundTruth) {
   TempRun run;
   ReasoningConfig c;
   c.backend.backend = "oracle";
-  const auto s = run_reason_stage(demo(), c, run.dir);
-  const auto clusters = association::read_clusters(run.dir / "clusters.json");
+  const auto s = run_reason_stage(demo(), c, run.path());
+  const auto clusters = association::read_clusters(run.path() / "clusters.json");
   ASSERT_EQ(s.objects, static_cast<int>(clusters.size()));
-  const auto recs = records(run.dir);
+  const auto recs = records(run.path());
   ASSERT_EQ(recs.size(), clusters.size());
   int checked = 0;
   for (std::size_t k = 0; k < recs.size(); ++k) {
@@ -143,12 +136,12 @@ TEST(ReasoningStage, ScriptedServerEveryCaseEndsInARecord) {
   server.push({.body = answer("barrier", "immovable")});
   server.push({.status = 400, .body = reasoning::testing::error_body(400, "bad image")});
   const int clusters =
-      static_cast<int>(association::read_clusters(run.dir / "clusters.json").size());
+      static_cast<int>(association::read_clusters(run.path() / "clusters.json").size());
   ASSERT_GE(clusters, 10);
   for (int k = 9; k < clusters; ++k) server.push({.body = answer("box", "movable")});
 
-  const auto s = run_reason_stage(demo(), c, run.dir);
-  const auto recs = records(run.dir);
+  const auto s = run_reason_stage(demo(), c, run.path());
+  const auto recs = records(run.path());
   ASSERT_EQ(static_cast<int>(recs.size()), clusters);
   EXPECT_EQ(s.objects, clusters);
   auto expect = [&](int k, const char* cls, const char* mov, const char* status, int attempts) {
@@ -193,11 +186,11 @@ TEST(ReasoningStage, GeminiRouteAndSingleView) {
   c.backend.api_key_env = "CTXMAP_TEST_GEMINI_KEY";
   c.views.views = "single";
   const int clusters =
-      static_cast<int>(association::read_clusters(run.dir / "clusters.json").size());
+      static_cast<int>(association::read_clusters(run.path() / "clusters.json").size());
   for (int k = 0; k < clusters; ++k) server.push({.body = answer("pallet", "movable")});
-  const auto s = run_reason_stage(demo(), c, run.dir);
+  const auto s = run_reason_stage(demo(), c, run.path());
   EXPECT_EQ(s.answered, clusters);
-  for (const auto& r : records(run.dir)) EXPECT_EQ(r["views"].size(), 1u);
+  for (const auto& r : records(run.path())) EXPECT_EQ(r["views"].size(), 1u);
   for (const auto& q : server.requests()) EXPECT_EQ(q.images, 1);
   EXPECT_TRUE(server.violations().empty()) << server.violations().front();
   ::unsetenv("CTXMAP_TEST_GEMINI_KEY");
@@ -232,14 +225,14 @@ TEST(ReasoningStage, PiecesAreShownAlone) {
   auto green = [](bool pieces) {
     TempRun run;
     if (pieces) {
-      auto obs = association::read_observations(run.dir / "observations.json");
+      auto obs = association::read_observations(run.path() / "observations.json");
       for (auto& o : obs) {
         const auto frame = perception::read_frame_masks(
-            run.dir / "masks" / fmt::format("{:06d}.json", o.frame), false);
+            run.path() / "masks" / fmt::format("{:06d}.json", o.frame), false);
         const cv::Rect box = frame.masks.at(static_cast<std::size_t>(o.mask)).box;
         o.columns = {box.x, box.x + 3};
       }
-      association::write_observations(run.dir / "observations.json", obs);
+      association::write_observations(run.path() / "observations.json", obs);
     }
     FakeVlmServer server;
     server.expect_schema = true;
@@ -247,9 +240,9 @@ TEST(ReasoningStage, PiecesAreShownAlone) {
     c.views.views = "single";
     c.max_in_flight = 1;  // requests in cluster order, the same in both runs
     const int clusters =
-        static_cast<int>(association::read_clusters(run.dir / "clusters.json").size());
+        static_cast<int>(association::read_clusters(run.path() / "clusters.json").size());
     for (int k = 0; k < clusters; ++k) server.push({.body = answer("pallet", "movable")});
-    run_reason_stage(demo(), c, run.dir);
+    run_reason_stage(demo(), c, run.path());
     for (const auto& v : server.violations()) ADD_FAILURE() << v;
     return green_pixels_per_request(server);
   };
@@ -277,23 +270,23 @@ TEST(ReasoningStage, CacheRerunAndKeyAppearsNowhere) {
   c.backend.api_key_env = "CTXMAP_TEST_OPENAI_KEY";
   c.cache_dir = "";  // <run>/cache/vlm
   const int clusters =
-      static_cast<int>(association::read_clusters(run.dir / "clusters.json").size());
+      static_cast<int>(association::read_clusters(run.path() / "clusters.json").size());
   for (int k = 0; k < clusters; ++k) server.push({.body = answer("pallet", "movable")});
-  const auto first = run_reason_stage(demo(), c, run.dir);
+  const auto first = run_reason_stage(demo(), c, run.path());
   EXPECT_EQ(first.requests, clusters);
   EXPECT_EQ(first.cache_hits, 0);
-  const std::string first_lines = io::read_file(run.dir / "reasoning.jsonl");
-  const auto second = run_reason_stage(demo(), c, run.dir);
+  const std::string first_lines = io::read_file(run.path() / "reasoning.jsonl");
+  const auto second = run_reason_stage(demo(), c, run.path());
   EXPECT_EQ(second.requests, 0);
   EXPECT_EQ(second.cache_hits, clusters);
   EXPECT_EQ(server.request_count(), clusters);
-  const auto recs = records(run.dir);
+  const auto recs = records(run.path());
   for (const auto& r : recs) EXPECT_TRUE(r["cache_hit"].get<bool>());
 
   // The CLI as a user runs it, output captured.
   const std::string cmd = std::string(CTXMAP_BINARY) + " reason --recording " +
                           ctxmap::testing::demo_recording().string() + " --run " +
-                          run.dir.string() + " --backend openai --model gpt-test --base-url " +
+                          run.path().string() + " --backend openai --model gpt-test --base-url " +
                           server.openai_base_url() + " --api-key-env CTXMAP_TEST_OPENAI_KEY 2>&1";
   std::string printed;
   if (FILE* p = ::popen(cmd.c_str(), "r")) {
@@ -304,7 +297,7 @@ TEST(ReasoningStage, CacheRerunAndKeyAppearsNowhere) {
   EXPECT_NE(printed.find("reason:"), std::string::npos) << printed;
   EXPECT_EQ(printed.find(key), std::string::npos);
   int files = 0;
-  for (const auto& e : fs::recursive_directory_iterator(run.dir)) {
+  for (const auto& e : fs::recursive_directory_iterator(run.path())) {
     if (!e.is_regular_file()) continue;
     ++files;
     EXPECT_EQ(io::read_file(e.path()).find(key), std::string::npos) << e.path();
@@ -373,25 +366,25 @@ TEST(ReasoningStage, EndpointDownThenUpAsksTheFailedAgain) {
   const int port = free_port();
   ReasoningConfig c = http_config("openai", "http://127.0.0.1:" + std::to_string(port) + "/v1");
   c.cache_dir = "";  // <run>/cache/vlm
-  const int clusters = cluster_count(run.dir);
-  const auto down = run_reason_stage(demo(), c, run.dir);
+  const int clusters = cluster_count(run.path());
+  const auto down = run_reason_stage(demo(), c, run.path());
   EXPECT_EQ(down.failed, clusters);
-  EXPECT_EQ(count_status(records(run.dir), "failed"), clusters);
+  EXPECT_EQ(count_status(records(run.path()), "failed"), clusters);
   EXPECT_TRUE(contains(down.stop_reason, "could not connect to")) << down.stop_reason;
   EXPECT_LE(down.requests, 5);  // fail-fast after 3 refused connections
 
   FakeVlmServer server(port);
   server.expect_schema = true;
   for (int k = 0; k < clusters; ++k) server.push({.body = answer("pallet", "movable")});
-  const auto up = run_reason_stage(demo(), c, run.dir);
+  const auto up = run_reason_stage(demo(), c, run.path());
   EXPECT_EQ(server.request_count(), clusters);
   EXPECT_EQ(up.requests, clusters);
   EXPECT_EQ(up.answered, clusters);
   EXPECT_EQ(up.failed, 0);
   EXPECT_EQ(up.stop_reason, "");
-  EXPECT_EQ(count_status(records(run.dir), "ok"), clusters);
+  EXPECT_EQ(count_status(records(run.path()), "ok"), clusters);
 
-  const auto again = run_reason_stage(demo(), c, run.dir);
+  const auto again = run_reason_stage(demo(), c, run.path());
   EXPECT_EQ(again.requests, 0);
   EXPECT_EQ(again.cache_hits, clusters);
   EXPECT_TRUE(server.violations().empty()) << server.violations().front();
@@ -405,20 +398,20 @@ TEST(ReasoningStage, UnparsableAndFailedAnswersAreAskedAgain) {
   ReasoningConfig c = http_config("openai", server.openai_base_url());
   c.cache_dir = "";
   c.max_in_flight = 1;
-  const int clusters = cluster_count(run.dir);
+  const int clusters = cluster_count(run.path());
   server.push({.body = "I am not sure what this is."});
   server.push({.status = 400, .body = reasoning::testing::error_body(400, "bad image")});
   for (int k = 2; k < clusters; ++k) server.push({.body = answer("box", "movable")});
-  const auto first = run_reason_stage(demo(), c, run.dir);
+  const auto first = run_reason_stage(demo(), c, run.path());
   EXPECT_EQ(first.unknown, 1);
   EXPECT_EQ(first.failed, 1);
   server.push({.body = answer("shelf", "immovable")});
   server.push({.body = answer("pallet", "movable")});
-  const auto second = run_reason_stage(demo(), c, run.dir);
+  const auto second = run_reason_stage(demo(), c, run.path());
   EXPECT_EQ(second.requests, 2);
   EXPECT_EQ(second.cache_hits, clusters - 2);
   EXPECT_EQ(second.answered, clusters);
-  const auto recs = records(run.dir);
+  const auto recs = records(run.path());
   EXPECT_EQ(recs[0]["object_class"], "shelf");
   EXPECT_EQ(recs[1]["object_class"], "pallet");
   EXPECT_EQ(server.request_count(), clusters + 2);
@@ -437,8 +430,8 @@ TEST(ReasoningStage, AllUnauthorizedStopsWithinFiveRequests) {
     server.push({.status = 401, .body = reasoning::testing::error_body(401, "invalid key")});
   ReasoningConfig c = http_config("openai", server.openai_base_url());
   c.backend.api_key_env = "CTXMAP_TEST_OPENAI_KEY";
-  const int clusters = cluster_count(run.dir);
-  const auto s = run_reason_stage(demo(), c, run.dir);
+  const int clusters = cluster_count(run.path());
+  const auto s = run_reason_stage(demo(), c, run.path());
   ::unsetenv("CTXMAP_TEST_OPENAI_KEY");
   EXPECT_LE(server.request_count(), 5);
   EXPECT_EQ(s.requests, server.request_count());
@@ -448,7 +441,7 @@ TEST(ReasoningStage, AllUnauthorizedStopsWithinFiveRequests) {
       "$CTXMAP_TEST_OPENAI_KEY";
   EXPECT_TRUE(contains(s.stop_reason, line)) << s.stop_reason;
   int with_line = 0;
-  for (const auto& r : records(run.dir)) {
+  for (const auto& r : records(run.path())) {
     EXPECT_EQ(r["status"], "failed");
     with_line += contains(r["error"].get<std::string>(), line);
   }
@@ -466,7 +459,7 @@ TEST(ReasonCli, ExitsNonZeroWhenObjectsFail) {
     server.push({.status = 403, .body = reasoning::testing::error_body(403, "forbidden")});
   const auto [rc, out] =
       run_cli("reason --recording " + ctxmap::testing::demo_recording().string() + " --run " +
-              run.dir.string() + " --backend openai --model gpt-test --base-url " +
+              run.path().string() + " --backend openai --model gpt-test --base-url " +
               server.openai_base_url() + " --api-key-env CTXMAP_TEST_OPENAI_KEY");
   ::unsetenv("CTXMAP_TEST_OPENAI_KEY");
   EXPECT_NE(rc, 0) << out;
@@ -476,7 +469,7 @@ TEST(ReasonCli, ExitsNonZeroWhenObjectsFail) {
       << out;
   EXPECT_FALSE(contains(out, "sk-wrong-key-111")) << out;
   EXPECT_LE(server.request_count(), 5);
-  EXPECT_EQ(count_status(records(run.dir), "failed"), cluster_count(run.dir));
+  EXPECT_EQ(count_status(records(run.path()), "failed"), cluster_count(run.path()));
 }
 
 // An --api-key-env naming an unset variable is an error before any request.
@@ -486,13 +479,13 @@ TEST(ReasonCli, UnsetKeyVariableIsAnErrorBeforeAnyRequest) {
   ::unsetenv("CTXMAP_TEST_UNSET_KEY");
   const auto [rc, out] =
       run_cli("reason --recording " + ctxmap::testing::demo_recording().string() + " --run " +
-              run.dir.string() + " --backend openai --model gpt-test --base-url " +
+              run.path().string() + " --backend openai --model gpt-test --base-url " +
               server.openai_base_url() + " --api-key-env CTXMAP_TEST_UNSET_KEY");
   EXPECT_NE(rc, 0) << out;
   EXPECT_TRUE(contains(out, "$CTXMAP_TEST_UNSET_KEY")) << out;
   EXPECT_TRUE(contains(out, "not set")) << out;
   EXPECT_EQ(server.request_count(), 0);
-  EXPECT_FALSE(fs::exists(run.dir / "reasoning.jsonl"));
+  EXPECT_FALSE(fs::exists(run.path() / "reasoning.jsonl"));
 }
 
 // Retry-After: 100000 on every answer: each wait the stage makes is capped at max_backoff_s
@@ -506,7 +499,7 @@ TEST(ReasoningStage, RetryAfterIsCappedAtMaxBackoff) {
   c.retry.initial_backoff_s = 0.05;
   c.retry.max_backoff_s = 1.5;
   c.max_in_flight = 1;
-  const int clusters = cluster_count(run.dir);
+  const int clusters = cluster_count(run.path());
   for (int k = 0; k < 3 * clusters; ++k)
     server.push({.status = 429,
                  .body = reasoning::testing::error_body(429, "slow down"),
@@ -518,12 +511,12 @@ TEST(ReasoningStage, RetryAfterIsCappedAtMaxBackoff) {
     std::lock_guard lock(m);
     sleeps.push_back(s);
   };
-  const auto s = run_reason_stage(demo(), c, run.dir, seams);
+  const auto s = run_reason_stage(demo(), c, run.path(), seams);
   EXPECT_EQ(s.failed, clusters);
   EXPECT_EQ(s.requests, 3 * clusters);  // 429 is no reason to stop the run
   ASSERT_EQ(static_cast<int>(sleeps.size()), 2 * clusters);
   for (double d : sleeps) EXPECT_EQ(d, 1.5);
-  EXPECT_TRUE(contains(records(run.dir)[0]["error"].get<std::string>(), "429"));
+  EXPECT_TRUE(contains(records(run.path())[0]["error"].get<std::string>(), "429"));
 }
 
 // The stage's deadline on an injected clock that only the retry waits advance: the first object
@@ -545,13 +538,13 @@ TEST(ReasoningStage, DeadlineEndsTheRemainingObjectsFailed) {
   ReasonStageSeams seams;
   seams.clock = [&] { return now.load(); };
   seams.sleep = [&](double s) { now = now + s; };
-  const auto s = run_reason_stage(demo(), c, run.dir, seams);
-  const int clusters = cluster_count(run.dir);
+  const auto s = run_reason_stage(demo(), c, run.path(), seams);
+  const int clusters = cluster_count(run.path());
   EXPECT_EQ(server.request_count(), 3);  // at 50, 51 and 52 s
   EXPECT_EQ(s.failed, clusters);
   const std::string line = "deadline passed (reasoning.deadline_s = 3 s)";
   EXPECT_TRUE(contains(s.stop_reason, line)) << s.stop_reason;
-  for (const auto& r : records(run.dir))
+  for (const auto& r : records(run.path()))
     EXPECT_TRUE(contains(r["error"].get<std::string>(), line)) << r["error"];
 }
 
@@ -561,15 +554,15 @@ TEST(ReasoningStage, CacheWriteFailureKeepsTheAnswer) {
   FakeVlmServer server;
   server.expect_schema = true;
   ReasoningConfig c = http_config("openai", server.openai_base_url());
-  c.cache_dir = (run.dir / "not_a_directory").string();
+  c.cache_dir = (run.path() / "not_a_directory").string();
   io::write_file_atomic(c.cache_dir, "a file where the cache directory should be");
-  const int clusters = cluster_count(run.dir);
+  const int clusters = cluster_count(run.path());
   for (int k = 0; k < clusters; ++k) server.push({.body = answer("pallet", "movable")});
   ::testing::internal::CaptureStderr();
-  const auto s = run_reason_stage(demo(), c, run.dir);
+  const auto s = run_reason_stage(demo(), c, run.path());
   const std::string err = ::testing::internal::GetCapturedStderr();
   EXPECT_EQ(s.answered, clusters);
-  EXPECT_EQ(count_status(records(run.dir), "ok"), clusters);
+  EXPECT_EQ(count_status(records(run.path()), "ok"), clusters);
   EXPECT_TRUE(contains(err, "not cached")) << err;
 }
 
@@ -577,10 +570,10 @@ TEST(ReasoningStage, CacheWriteFailureKeepsTheAnswer) {
 // warning; every other object is answered and the run completes.
 TEST(ReasoningStage, WorkerExceptionIsThatObjectsRecord) {
   TempRun run;
-  const auto observations = association::read_observations(run.dir / "observations.json");
-  const auto clusters = association::read_clusters(run.dir / "clusters.json");
+  const auto observations = association::read_observations(run.path() / "observations.json");
+  const auto clusters = association::read_clusters(run.path() / "clusters.json");
   const int broken_frame = observations.at(clusters.at(0).observations.at(0)).frame;
-  const fs::path broken = run.dir / "masks" / fmt::format("{:06d}.json", broken_frame);
+  const fs::path broken = run.path() / "masks" / fmt::format("{:06d}.json", broken_frame);
   io::write_file_atomic(broken, "{ not json");
   std::set<int> hit;
   for (const auto& cl : clusters)
@@ -594,11 +587,11 @@ TEST(ReasoningStage, WorkerExceptionIsThatObjectsRecord) {
   for (std::size_t k = 0; k < clusters.size(); ++k)
     server.push({.body = answer("pallet", "movable")});
   ::testing::internal::CaptureStderr();
-  const auto s = run_reason_stage(demo(), c, run.dir);
+  const auto s = run_reason_stage(demo(), c, run.path());
   const std::string err = ::testing::internal::GetCapturedStderr();
   EXPECT_EQ(s.failed, static_cast<int>(hit.size()));
   EXPECT_EQ(s.answered, static_cast<int>(clusters.size() - hit.size()));
-  for (const auto& r : records(run.dir)) {
+  for (const auto& r : records(run.path())) {
     const bool damaged = hit.count(r["cluster"].get<int>()) > 0;
     EXPECT_EQ(r["status"], damaged ? "failed" : "ok");
     if (damaged) {
@@ -625,7 +618,7 @@ TEST(ReasoningStage, ConfigIsValidatedFirst) {
 
 TEST(ReasoningStage, PromptWithoutOntologyPlaceholderNamesTheFile) {
   TempRun run;
-  const fs::path prompts = run.dir / "my_prompts";
+  const fs::path prompts = run.path() / "my_prompts";
   fs::create_directories(prompts);
   fs::copy_file(fs::path(CTXMAP_SOURCE_DIR) / "prompts" / "ontology.yaml",
                 prompts / "ontology.yaml");
@@ -633,13 +626,13 @@ TEST(ReasoningStage, PromptWithoutOntologyPlaceholderNamesTheFile) {
   ReasoningConfig c;
   c.prompts_dir = prompts.string();
   try {
-    run_reason_stage(demo(), c, run.dir);
+    run_reason_stage(demo(), c, run.path());
     ADD_FAILURE() << "accepted";
   } catch (const core::Error& e) {
     EXPECT_EQ(e.location().file, (prompts / "direct_json.txt").string());
     EXPECT_TRUE(contains(e.what(), "{{ontology}}")) << e.what();
   }
-  EXPECT_FALSE(fs::exists(run.dir / "reasoning.jsonl"));
+  EXPECT_FALSE(fs::exists(run.path() / "reasoning.jsonl"));
   const auto resources = reason_stage_resources(c);
   EXPECT_EQ(resources,
             (std::vector<fs::path>{prompts / "direct_json.txt", prompts / "ontology.yaml"}));
@@ -657,7 +650,7 @@ TEST(ReasoningStage, CotAsksForReasoningInsideTheJson) {
   server.expect_schema = true;
   ReasoningConfig c = http_config("openai", server.openai_base_url());
   c.prompt = "cot";
-  const int clusters = cluster_count(run.dir);
+  const int clusters = cluster_count(run.path());
   const std::string reply = nlohmann::ordered_json{
       {"reasoning", "View 1: wooden slats on the floor. View 2: same."},
       {"object_class", "pallet"},
@@ -665,7 +658,7 @@ TEST(ReasoningStage, CotAsksForReasoningInsideTheJson) {
       {"short_explanation",
        "a loose pallet"}}.dump();
   for (int k = 0; k < clusters; ++k) server.push({.body = reply});
-  const auto s = run_reason_stage(demo(), c, run.dir);
+  const auto s = run_reason_stage(demo(), c, run.path());
   EXPECT_EQ(s.answered, clusters);
   const auto requests = server.requests();
   ASSERT_FALSE(requests.empty());

@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <filesystem>
 #include <functional>
-#include <random>
 #include <string>
 
 #include "ctxmap/core/config_fields.hpp"
@@ -14,6 +13,7 @@
 #include "ctxmap/io/atomic_write.hpp"
 #include "ctxmap/pipeline/config.hpp"
 #include "ctxmap/pipeline/reasoning_stage.hpp"
+#include "temp_dir.hpp"
 
 namespace ctxmap::pipeline {
 namespace {
@@ -51,18 +51,11 @@ const std::vector<Bad>& bad_values() {
   return cases;
 }
 
+// A config file holding `text`, in a temporary directory removed with it.
 struct TempFile {
-  fs::path path;
-  explicit TempFile(const std::string& text) {
-    std::random_device rd;
-    path =
-        fs::temp_directory_path() / ("ctxmap-reasoning-config-" + std::to_string(rd()) + ".yaml");
-    io::write_file_atomic(path, text);
-  }
-  ~TempFile() {
-    std::error_code ec;
-    fs::remove(path, ec);
-  }
+  ctxmap::testing::TempDir dir{"reasoning-config"};
+  fs::path path = dir / "config.yaml";
+  explicit TempFile(const std::string& text) { io::write_file_atomic(path, text); }
 };
 
 std::string indent(const std::string& text) {

@@ -6,14 +6,15 @@
 #include <fstream>
 
 #include "ctxmap/core/error.hpp"
+#include "temp_dir.hpp"
 
 namespace ctxmap::reasoning {
 namespace {
 
-// A file in a temp directory holding `text`; returns its path.
+// A file in a temp directory (one for the whole test program, removed at exit) holding `text`;
+// returns its path.
 std::string write_temp(const std::string& name, const std::string& text) {
-  const auto dir = std::filesystem::temp_directory_path() / "ctxmap_reasoning_ontology_test";
-  std::filesystem::create_directories(dir);
+  static const ctxmap::testing::TempDir dir("reasoning-ontology");
   const auto path = dir / name;
   std::ofstream(path) << text;
   return path.string();

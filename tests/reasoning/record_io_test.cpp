@@ -6,29 +6,18 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <random>
 #include <string>
 
 #include "ctxmap/core/error.hpp"
 #include "ctxmap/io/atomic_write.hpp"
+#include "temp_dir.hpp"
 
 namespace ctxmap::reasoning {
 namespace {
 
 namespace fs = std::filesystem;
 
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    std::random_device rd;
-    path = fs::temp_directory_path() / ("ctxmap-record-io-" + std::to_string(rd()));
-    fs::create_directories(path);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-};
+using ctxmap::testing::TempDir;
 
 std::vector<ObjectRecord> sample() {
   ObjectRecord ok;
@@ -69,11 +58,11 @@ std::vector<ObjectRecord> sample() {
 }
 
 TEST(RecordIo, RoundTripIsByteIdentical) {
-  TempDir dir;
+  TempDir dir("record-io");
   const auto records = sample();
-  write_records(dir.path / "reasoning.jsonl", records);
-  const std::string bytes = io::read_file(dir.path / "reasoning.jsonl");
-  const auto back = read_records(dir.path / "reasoning.jsonl");
+  write_records(dir.path() / "reasoning.jsonl", records);
+  const std::string bytes = io::read_file(dir.path() / "reasoning.jsonl");
+  const auto back = read_records(dir.path() / "reasoning.jsonl");
   ASSERT_EQ(back.size(), records.size());
   EXPECT_EQ(back[0].cluster, 3);
   EXPECT_EQ(back[0].views.size(), 2u);
@@ -89,8 +78,8 @@ TEST(RecordIo, RoundTripIsByteIdentical) {
   EXPECT_TRUE(back[1].cache_hit);
   EXPECT_EQ(back[2].status, RecordStatus::kFailed);
   EXPECT_EQ(back[2].error, records[2].error);
-  write_records(dir.path / "again.jsonl", back);
-  EXPECT_EQ(io::read_file(dir.path / "again.jsonl"), bytes);
+  write_records(dir.path() / "again.jsonl", back);
+  EXPECT_EQ(io::read_file(dir.path() / "again.jsonl"), bytes);
   // One line per record, keys sorted (the layout earlier runs wrote).
   EXPECT_EQ(std::count(bytes.begin(), bytes.end(), '\n'), 3);
   EXPECT_EQ(bytes.rfind("{\"attempts\":2,\"backend\":\"openai\",\"cache_hit\":false,", 0), 0u)
@@ -109,8 +98,8 @@ TEST(RecordIo, StatusNamesAreAClosedSet) {
 
 // Line 3 is broken in each way; the error names the file, the line and (where known) the field.
 TEST(RecordIo, MalformedLinesNameFileAndLine) {
-  TempDir dir;
-  const fs::path path = dir.path / "reasoning.jsonl";
+  TempDir dir("record-io");
+  const fs::path path = dir.path() / "reasoning.jsonl";
   write_records(path, sample());
   const std::string good = io::read_file(path);
   const std::string first_two = good.substr(0, good.find('\n', good.find('\n') + 1) + 1);
@@ -149,20 +138,20 @@ TEST(RecordIo, MalformedLinesNameFileAndLine) {
       EXPECT_NE(std::string(e.what()).find(c.text), std::string::npos) << e.what();
     }
   }
-  EXPECT_THROW(read_records(dir.path / "missing.jsonl"), core::Error);
+  EXPECT_THROW(read_records(dir.path() / "missing.jsonl"), core::Error);
 }
 
 // The write is atomic: where it cannot write it fails and leaves nothing behind; a rewrite
 // replaces the old file whole and leaves no temporary file.
 TEST(RecordIo, WriteIsAtomic) {
-  TempDir dir;
-  io::write_file_atomic(dir.path / "blocker", "a file, not a directory");
-  EXPECT_THROW(write_records(dir.path / "blocker" / "reasoning.jsonl", sample()), core::Error);
-  write_records(dir.path / "reasoning.jsonl", sample());
-  write_records(dir.path / "reasoning.jsonl", {sample()[2]});
-  EXPECT_EQ(read_records(dir.path / "reasoning.jsonl").size(), 1u);
+  TempDir dir("record-io");
+  io::write_file_atomic(dir.path() / "blocker", "a file, not a directory");
+  EXPECT_THROW(write_records(dir.path() / "blocker" / "reasoning.jsonl", sample()), core::Error);
+  write_records(dir.path() / "reasoning.jsonl", sample());
+  write_records(dir.path() / "reasoning.jsonl", {sample()[2]});
+  EXPECT_EQ(read_records(dir.path() / "reasoning.jsonl").size(), 1u);
   int files = 0;
-  for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir.path)) ++files;
+  for ([[maybe_unused]] const auto& e : fs::directory_iterator(dir.path())) ++files;
   EXPECT_EQ(files, 2);  // blocker and reasoning.jsonl
 }
 

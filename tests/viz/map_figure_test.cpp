@@ -1,10 +1,11 @@
 #include "ctxmap/viz/map_figure.hpp"
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
+
+#include "temp_dir.hpp"
 
 namespace ctxmap::viz {
 namespace {
@@ -41,11 +42,10 @@ TEST(MapFigure, DrawsGridTrajectoriesAndLegend) {
   EXPECT_GT(on_a[1], on_a[0] + 50);  // green
   EXPECT_GT(on_b[2], on_b[0] + 50);  // red-orange
 
-  const auto path = std::filesystem::temp_directory_path() /
-                    ("ctxmap-map-figure-" + std::to_string(::getpid()) + ".png");
+  const ctxmap::testing::TempDir tmp("map-figure");
+  const auto path = tmp / "map.png";
   write_png(path, img);
   const cv::Mat back = cv::imread(path.string());
-  std::filesystem::remove(path);
   ASSERT_EQ(back.size(), img.size());
   EXPECT_EQ(cv::norm(back, img, cv::NORM_INF), 0.0);
 }
