@@ -23,7 +23,7 @@
 #include "ctxmap/pipeline/reasoning_stage.hpp"
 #include "ctxmap/pipeline/run.hpp"
 #include "demo_recording.hpp"
-#include "fake_vlm_server.hpp"
+#include "reasoning/fake_vlm_server.hpp"
 #include "temp_dir.hpp"
 
 namespace ctxmap::pipeline {
@@ -110,8 +110,10 @@ TEST_F(StageContract, ManifestListsEveryDeclaredInputWithItsHash) {
 TEST_F(StageContract, ConfigKeyOfAStageRerunsItAndTheStagesAfter) {
   ASSERT_EQ(run(), kStages);
   EXPECT_TRUE(run().empty());
+  // eval's one key is the truth tolerance, which also labels the map points of the segment stage
+  // (its stage metrics and the oracles): the first stage that reads it re-runs.
   config_.eval.tolerance_m = 0.11;
-  EXPECT_EQ(run(), from("eval"));
+  EXPECT_EQ(run(), from("segment"));
   config_.fusion.tolerance_cells = 5;
   EXPECT_EQ(run(), from("fuse"));
   config_.reasoning.views.max_views = 2;
