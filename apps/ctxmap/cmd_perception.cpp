@@ -5,7 +5,6 @@
 
 #include "commands.hpp"
 #include "ctxmap/core/error.hpp"
-#include "ctxmap/io/poses_csv.hpp"
 #include "ctxmap/io/recording.hpp"
 #include "ctxmap/io/true_trajectory.hpp"
 #include "ctxmap/pipeline/config.hpp"
@@ -19,11 +18,6 @@ namespace {
 // Poses for every frame: the run's SLAM poses, or the recording's ground truth (the oracle).
 core::Trajectory frame_poses(const io::Recording& rec, const std::filesystem::path& run,
                              bool oracle) {
-  std::vector<slam::LaserFrame> frames(rec.frames().size());
-  for (std::size_t i = 0; i < frames.size(); ++i) {
-    frames[i].index = rec.frames()[i].index;
-    frames[i].stamp_ns = rec.frames()[i].stamp_ns;
-  }
   if (oracle) {
     if (!rec.ground_truth() || rec.ground_truth()->poses.empty())
       throw core::Error("--oracle-poses needs a recording with gt/poses.csv",
@@ -35,7 +29,7 @@ core::Trajectory frame_poses(const io::Recording& rec, const std::filesystem::pa
     throw core::Error(
         "no poses: run `ctxmap slam` into this run directory first, or pass --oracle-poses",
         {path.string(), 0, ""});
-  return pipeline::poses_for_frames(frames, io::read_trajectory(path), path.string());
+  return pipeline::recording_poses(rec, path);
 }
 
 }  // namespace

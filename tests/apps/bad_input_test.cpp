@@ -14,6 +14,7 @@
 #include "ctxmap/io/atomic_write.hpp"
 #include "ctxmap/io/scan_file.hpp"
 #include "run_command.hpp"
+#include "small_scene.hpp"
 #include "temp_dir.hpp"
 
 namespace {
@@ -71,13 +72,7 @@ class BadInput : public ::testing::Test {
   static void SetUpTestSuite() {
     base_dir_ = std::make_unique<TempDir>("bad-input-base");
     const fs::path scene = *base_dir_ / "small.yaml";
-    std::ofstream(scene) << R"(name: small
-hall: {size_x: 6, size_y: 5, height: 3}
-objects:
-  - {id: 1, class: pallet, movability: movable, prefab: euro_pallet, pose: {x: 4, y: 2.5}}
-robot: {camera: {width: 96, height: 72}}
-route: {waypoints: [{x: 1, y: 2.5}, {x: 2, y: 2.5}]}
-)";
+    std::ofstream(scene) << ctxmap::testing::kSmallSceneYaml;
     const Result r =
         run("simulate --scene " + scene.string() + " --out " + (*base_dir_ / "rec").string());
     ASSERT_EQ(r.code, 0) << r.out;

@@ -22,6 +22,7 @@
 
 #include "demo_recording.hpp"
 #include "run_command.hpp"
+#include "small_scene.hpp"
 #include "temp_dir.hpp"
 
 namespace {
@@ -111,13 +112,7 @@ TEST(Cli, UnknownSceneKeyIsAnError) {
 TEST(Cli, SimulateCheckAndOverviewOnASmallScene) {
   TempDir tmp("cli");
   const fs::path scene = tmp.path() / "small.yaml";
-  std::ofstream(scene) << R"(name: small
-hall: {size_x: 6, size_y: 5, height: 3}
-objects:
-  - {id: 1, class: pallet, movability: movable, prefab: euro_pallet, pose: {x: 4, y: 2.5}}
-robot: {camera: {width: 96, height: 72}}
-route: {waypoints: [{x: 1, y: 2.5}, {x: 2, y: 2.5}]}
-)";
+  std::ofstream(scene) << ctxmap::testing::kSmallSceneYaml;
   const fs::path rec = tmp.path() / "rec";
   Result r = run("simulate --scene " + scene.string() + " --out " + rec.string());
   ASSERT_EQ(r.code, 0) << r.out;

@@ -19,15 +19,20 @@ std::vector<fs::path> recording_files(const Recording& rec, const RecordingParts
         if (!s.empty()) named.insert(s);
   }
   out.insert(out.end(), named.begin(), named.end());
-  std::error_code ec;
-  const fs::path gt = rec.dir() / layout::kGtDir;
-  if (parts.ground_truth && fs::is_directory(gt, ec)) {
-    std::vector<fs::path> below;
-    for (const auto& e : fs::recursive_directory_iterator(gt))
-      if (e.is_regular_file()) below.push_back(fs::relative(e.path(), rec.dir()));
-    std::sort(below.begin(), below.end());
-    out.insert(out.end(), below.begin(), below.end());
+  if (parts.ground_truth) {
+    const auto gt = files_below(rec.dir(), layout::kGtDir);
+    out.insert(out.end(), gt.begin(), gt.end());
   }
+  return out;
+}
+
+std::vector<fs::path> files_below(const fs::path& base, const fs::path& dir) {
+  std::vector<fs::path> out;
+  std::error_code ec;
+  if (!fs::is_directory(base / dir, ec)) return out;
+  for (const auto& e : fs::recursive_directory_iterator(base / dir))
+    if (e.is_regular_file()) out.push_back(fs::relative(e.path(), base));
+  std::sort(out.begin(), out.end());
   return out;
 }
 

@@ -20,4 +20,8 @@ struct RecordingParts {
 std::vector<std::filesystem::path> recording_files(const Recording& recording,
                                                    const RecordingParts& parts);
 
+// Every regular file below base/dir, relative to base, sorted; none when dir is not a directory.
+std::vector<std::filesystem::path> files_below(const std::filesystem::path& base,
+                                               const std::filesystem::path& dir);
+
 }  // namespace ctxmap::io

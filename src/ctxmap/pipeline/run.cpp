@@ -7,7 +7,6 @@
 
 #include "ctxmap/core/error.hpp"
 #include "ctxmap/io/atomic_write.hpp"
-#include "ctxmap/io/poses_csv.hpp"
 #include "ctxmap/io/recording.hpp"
 #include "ctxmap/io/recording_files.hpp"
 #include "ctxmap/io/true_trajectory.hpp"
@@ -77,13 +76,7 @@ Stage segment_stage(const RunContext& c) {
   s.inputs.recording_files =
       recording_inputs(c, {.scans = true, .images = true, .ground_truth = true});
   s.run = [&c] {
-    std::vector<slam::LaserFrame> frames(c.rec.frames().size());
-    for (std::size_t i = 0; i < frames.size(); ++i) {
-      frames[i].index = c.rec.frames()[i].index;
-      frames[i].stamp_ns = c.rec.frames()[i].stamp_ns;
-    }
-    const auto poses = poses_for_frames(frames, io::read_trajectory(c.out / "poses.csv"),
-                                        (c.out / "poses.csv").string());
+    const auto poses = recording_poses(c.rec, c.out / "poses.csv");
     const auto r =
         run_segment_stage(c.rec, poses, c.config.perception, c.out, c.config.eval.tolerance_m);
     json j = {{"keyframes", r.keyframes}, {"masks", r.masks}, {"observations", r.observations}};

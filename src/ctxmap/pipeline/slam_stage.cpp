@@ -17,6 +17,15 @@ namespace ctxmap::pipeline {
 
 namespace fs = std::filesystem;
 
+core::Trajectory recording_poses(const io::Recording& rec, const fs::path& poses_file) {
+  std::vector<slam::LaserFrame> frames(rec.frames().size());
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    frames[i].index = rec.frames()[i].index;
+    frames[i].stamp_ns = rec.frames()[i].stamp_ns;
+  }
+  return poses_for_frames(frames, io::read_trajectory(poses_file), poses_file.string());
+}
+
 core::Trajectory poses_for_frames(const std::vector<slam::LaserFrame>& frames,
                                   const core::Trajectory& given, const std::string& name) {
   std::map<int, core::Pose2> by_index;

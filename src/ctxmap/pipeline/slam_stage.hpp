@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "ctxmap/core/trajectory.hpp"
+#include "ctxmap/io/recording.hpp"
 #include "ctxmap/slam/laser_frames.hpp"
 #include "ctxmap/slam/occupancy_grid.hpp"
 #include "ctxmap/slam/slam_config.hpp"
@@ -49,6 +50,10 @@ SlamStageSummary run_slam_stage(const std::vector<slam::LaserFrame>& frames,
 
 // Poses for the frames from a trajectory file: by frame index when the file is a poses.csv with the
 // same indices, otherwise by interpolating its time stamps at the frames' stamps.
+// The same for every frame of a recording from a trajectory file (a run's poses.csv): what the
+// stages after SLAM read. Errors name the file.
+core::Trajectory recording_poses(const io::Recording& recording,
+                                 const std::filesystem::path& poses_file);
 core::Trajectory poses_for_frames(const std::vector<slam::LaserFrame>& frames,
                                   const core::Trajectory& given, const std::string& name);
 

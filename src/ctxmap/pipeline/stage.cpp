@@ -2,12 +2,12 @@
 
 #include <fmt/format.h>
 
-#include <algorithm>
 #include <chrono>
 #include <iostream>
 #include <map>
 
 #include "ctxmap/io/atomic_write.hpp"
+#include "ctxmap/io/recording_files.hpp"
 #include "ctxmap/pipeline/file_hashes.hpp"
 #include "ctxmap/reasoning/sha256.hpp"
 
@@ -20,22 +20,11 @@ namespace {
 
 using Hashes = std::map<std::string, std::string>;
 
-// Every regular file under base/dir, relative to base, sorted.
-std::vector<fs::path> files_under(const fs::path& base, const std::string& dir) {
-  std::vector<fs::path> out;
-  std::error_code ec;
-  if (!fs::is_directory(base / dir, ec)) return out;
-  for (const auto& e : fs::recursive_directory_iterator(base / dir))
-    if (e.is_regular_file()) out.push_back(fs::relative(e.path(), base));
-  std::sort(out.begin(), out.end());
-  return out;
-}
-
 Hashes input_hashes(const StageInputs& in, const StageRunOptions& o, FileHashes& files) {
   Hashes h;
   std::vector<fs::path> run_files = in.run_files;
   for (const auto& d : in.run_dirs) {
-    const auto below = files_under(o.run_dir, d);
+    const auto below = io::files_below(o.run_dir, d);
     run_files.insert(run_files.end(), below.begin(), below.end());
   }
   for (const auto& f : run_files) h["run:" + f.generic_string()] = files.hash(o.run_dir / f);
@@ -48,7 +37,7 @@ Hashes input_hashes(const StageInputs& in, const StageRunOptions& o, FileHashes&
 std::vector<fs::path> output_paths(const Stage& stage, const fs::path& run) {
   std::vector<fs::path> out(stage.output_files.begin(), stage.output_files.end());
   for (const auto& d : stage.output_dirs) {
-    const auto below = files_under(run, d);
+    const auto below = io::files_below(run, d);
     out.insert(out.end(), below.begin(), below.end());
   }
   return out;
