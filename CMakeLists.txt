@@ -27,6 +27,11 @@ find_package(OpenSSL REQUIRED)
 # cpp-httplib serves the VLM backends' loopback test server only; Debian ships no CMake config.
 find_path(HTTPLIB_INCLUDE_DIR httplib.h)
 find_library(HTTPLIB_LIBRARY NAMES cpp-httplib)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
+pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)
+pkg_check_modules(SQLITE3 REQUIRED IMPORTED_TARGET sqlite3)
+include(cmake/ctxmap_ros1.cmake)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 
@@ -36,6 +41,8 @@ include(cmake/ctxmap_module.cmake)
 # and links exactly the modules its sources #include (docs/architecture.md has the same order).
 ctxmap_module(core DEPS Eigen3::Eigen yaml-cpp fmt::fmt Threads::Threads)
 ctxmap_module(io DEPS ctxmap_core ${OpenCV_LIBS} nlohmann_json::nlohmann_json)
+ctxmap_module(bag DEPS ctxmap_core ctxmap_io ${OpenCV_LIBS} yaml-cpp PkgConfig::ZSTD PkgConfig::LZ4 PkgConfig::SQLITE3 ${CTXMAP_ROS1_LIBS})
+ctxmap_ros1_sources(bag)
 ctxmap_module(sim DEPS ctxmap_core ctxmap_io ${OpenCV_LIBS} TBB::tbb)
 ctxmap_module(slam DEPS ctxmap_core ctxmap_io ${OpenCV_LIBS} TBB::tbb)
 ctxmap_module(association DEPS ctxmap_core ctxmap_io)
@@ -44,7 +51,7 @@ ctxmap_module(reasoning DEPS ctxmap_core ctxmap_io ctxmap_perception ctxmap_asso
 ctxmap_module(fusion DEPS ctxmap_core ctxmap_io ctxmap_association)
 ctxmap_module(eval DEPS ctxmap_core ctxmap_io ctxmap_association ctxmap_fusion)
 ctxmap_module(viz DEPS ctxmap_core ctxmap_io ctxmap_slam ctxmap_fusion ${OpenCV_LIBS})
-ctxmap_module(pipeline DEPS ctxmap_core ctxmap_io ctxmap_sim ctxmap_slam ctxmap_association ctxmap_perception ctxmap_reasoning ctxmap_fusion ctxmap_eval ctxmap_viz)
+ctxmap_module(pipeline DEPS ctxmap_core ctxmap_io ctxmap_bag ctxmap_sim ctxmap_slam ctxmap_association ctxmap_perception ctxmap_reasoning ctxmap_fusion ctxmap_eval ctxmap_viz)
 
 # Prompts, the ontology and scenes are found at run time relative to the executable
 # (core/resources.hpp). Only that one file knows the checkout, as a fallback for binaries that run

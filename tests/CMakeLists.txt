@@ -39,7 +39,7 @@ function(ctxmap_test_module name)
                ENVIRONMENT "CTXMAP_DEMO_RECORDING=${CTXMAP_DEMO_RECORDING}")
 endfunction()
 
-foreach(module core io sim slam eval perception association reasoning fusion viz pipeline)
+foreach(module core io bag sim slam eval perception association reasoning fusion viz pipeline)
   ctxmap_test_module(${module})
 endforeach()
 ctxmap_test_module(apps EXCLUDE apps/install_test.cpp)
