@@ -26,6 +26,9 @@ struct TopicInfo {
   // ROS 2 spelling "sensor_msgs/msg/LaserScan"; ROS 1 bags report "sensor_msgs/LaserScan".
   std::string type;
   Encoding encoding = Encoding::kCdr;
+  // What the bag states ("cdr", "ros1", ...). A topic whose message_encoding is neither "cdr" nor
+  // "ros1" is listed but its payloads are never decoded.
+  std::string message_encoding = "cdr";
   std::string schema_encoding;  // "ros2msg", "ros1msg", or "" when the bag carries no schema
   std::string schema;           // the message definition text, "" when absent
   std::string offered_qos;      // rosbag2 offered_qos_profiles (YAML), "" when absent
