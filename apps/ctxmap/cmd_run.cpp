@@ -15,7 +15,7 @@ namespace ctxmap::app {
 
 void register_run(CLI::App& app) {
   struct Args {
-    std::string recording, out, config, gt;
+    std::string recording, bag, out, config, gt;
     bool oracle_poses = false, oracle_fusion = false;
     std::vector<std::string> backends;
   };
@@ -23,8 +23,14 @@ void register_run(CLI::App& app) {
   auto* run = app.add_subcommand(
       "run",
       "All stages in order (slam, segment, cluster, reason, fuse, eval); unchanged stages are "
-      "skipped, so an interrupted run resumes");
-  run->add_option("--recording", args->recording, "recording directory")->required();
+      "skipped, so an interrupted run resumes. From a ROS bag (--bag), an import stage comes "
+      "first and writes <out>/recording");
+  auto* recording = run->add_option("--recording", args->recording, "recording directory");
+  auto* bag = run->add_option("--bag", args->bag,
+                              "ROS 2 bag (MCAP file, rosbag2 directory) or ROS 1 .bag instead of "
+                              "a recording (docs/ros2.md; config section import)");
+  recording->excludes(bag);
+  bag->excludes(recording);
   run->add_option("--out", args->out, "run directory")->required();
   run->add_option("--config", args->config, "pipeline configuration (ctxmap config defaults)");
   run->add_flag("--oracle-poses", args->oracle_poses, "ground-truth poses instead of SLAM");
@@ -36,7 +42,11 @@ void register_run(CLI::App& app) {
     pipeline::RunOptions options;
     options.oracle_poses = args->oracle_poses;
     options.oracle_fusion = args->oracle_fusion;
-    const auto reports = pipeline::run_pipeline(args->recording, args->out, config, options);
+    if (args->recording.empty() == args->bag.empty())
+      throw core::Error("run: give --recording or --bag (one of them)");
+    const auto reports = args->bag.empty()
+                             ? pipeline::run_pipeline(args->recording, args->out, config, options)
+                             : pipeline::run_pipeline_on_bag(args->bag, args->out, config, options);
     const std::string md = std::filesystem::path(args->out) / "metrics.md";
     if (std::filesystem::exists(md)) std::cout << "\n" << io::read_file(md);
     std::cout << fmt::format(

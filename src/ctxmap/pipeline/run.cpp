@@ -4,6 +4,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <chrono>
+#include <iostream>
 
 #include "ctxmap/core/error.hpp"
 #include "ctxmap/io/atomic_write.hpp"
@@ -12,6 +13,7 @@
 #include "ctxmap/io/true_trajectory.hpp"
 #include "ctxmap/pipeline/eval_stage.hpp"
 #include "ctxmap/pipeline/fusion_stage.hpp"
+#include "ctxmap/pipeline/import_stage.hpp"
 #include "ctxmap/pipeline/perception_stage.hpp"
 #include "ctxmap/pipeline/reasoning_stage.hpp"
 #include "ctxmap/pipeline/slam_stage.hpp"
@@ -184,7 +186,8 @@ Stage eval_stage(const RunContext& c) {
   return s;
 }
 
-void write_run_summary(const fs::path& recording_dir, const fs::path& out,
+// source: the recording directory, or the bag a run was imported from.
+void write_run_summary(const fs::path& source, const fs::path& out,
                        const std::vector<StageReport>& reports, double wall_s) {
   json list = json::array();
   for (const auto& r : reports) {
@@ -195,7 +198,7 @@ void write_run_summary(const fs::path& recording_dir, const fs::path& out,
   }
   const json summary = {{"format", "ctxmap-run-summary"},
                         {"format_version", 1},
-                        {"recording", recording_dir.string()},
+                        {"recording", source.string()},
                         {"wall_s", wall_s},
                         {"stages", list}};
   io::write_file_atomic(out / "run_summary.json", summary.dump(2) + "\n");
@@ -215,18 +218,79 @@ std::vector<Stage> pipeline_stages(const io::Recording& rec, const fs::path& out
   return stages;
 }
 
+namespace {
+
+Stage import_stage(const fs::path& bag, const fs::path& out, const PipelineConfig& config) {
+  Stage s{"import", {}, {kImportReportFile}, {kImportedRecordingDir}, {}};
+  s.inputs.config = section_yaml("import", config.importer);
+  s.inputs.resources = bag_files(bag);
+  s.run = [bag, out, &config] {
+    const json report = run_import_stage(bag, config.importer, out).report;
+    return StageOutcome{{{"frames", report.value("frames", json())},
+                         {"warnings", report.value("warnings", json::array()).size()}}};
+  };
+  return s;
+}
+
+// Evaluation needs ground truth; without it the run says so instead of leaving eval out.
+StageReport eval_skipped(const StageRunOptions& options, std::size_t number) {
+  const std::string why =
+      "the recording has no ground truth (gt/poses.csv); a bag needs the /ground_truth/* topics "
+      "that `ctxmap export-bag` writes (docs/ros2.md)";
+  if (!options.quiet)
+    std::cout << fmt::format("[{}/{}] {:<8} skipped: {}\n", number, number, "eval", why);
+  StageReport r;
+  r.name = "eval";
+  r.skipped = true;
+  r.summary = {{"skipped", why}};
+  return r;
+}
+
+std::vector<StageReport> run_on_recording(const fs::path& recording_dir, const fs::path& out,
+                                          const PipelineConfig& config, const RunOptions& options,
+                                          StageRunOptions stage_options) {
+  const io::Recording rec = io::Recording::open(recording_dir);
+  const bool has_gt = rec.ground_truth() && !rec.ground_truth()->poses.empty();
+  if (options.oracle_poses && !has_gt)
+    throw core::Error("oracle poses need a recording with ground truth",
+                      {recording_dir.string(), 0, ""});
+  const auto stages = pipeline_stages(rec, out, config, options);
+  // eval is numbered whether it runs or not.
+  stage_options.total = stage_options.first_number - 1 + stages.size() + (has_gt ? 0 : 1);
+  auto reports = run_stages(stages, stage_options);
+  if (!has_gt) reports.push_back(eval_skipped(stage_options, stage_options.total));
+  return reports;
+}
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace
+
 std::vector<StageReport> run_pipeline(const fs::path& recording_dir, const fs::path& out,
                                       const PipelineConfig& config, const RunOptions& options) {
   const auto start = std::chrono::steady_clock::now();
-  const io::Recording rec = io::Recording::open(recording_dir);
-  if (options.oracle_poses && !(rec.ground_truth() && !rec.ground_truth()->poses.empty()))
-    throw core::Error("oracle poses need a recording with ground truth",
-                      {recording_dir.string(), 0, ""});
   const auto reports =
-      run_stages(pipeline_stages(rec, out, config, options), {out, recording_dir, options.quiet});
-  write_run_summary(
-      recording_dir, out, reports,
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+      run_on_recording(recording_dir, out, config, options, {out, recording_dir, options.quiet});
+  write_run_summary(recording_dir, out, reports, seconds_since(start));
+  return reports;
+}
+
+std::vector<StageReport> run_pipeline_on_bag(const fs::path& bag, const fs::path& out,
+                                             const PipelineConfig& config,
+                                             const RunOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  const fs::path recording_dir = out / kImportedRecordingDir;
+  StageRunOptions import_options{out, recording_dir, options.quiet};
+  import_options.total = 7;  // import + the six stages over the recording, eval included
+  auto reports = run_stages({import_stage(bag, out, config)}, import_options);
+  StageRunOptions stage_options{out, recording_dir, options.quiet};
+  stage_options.upstream = reports.back().fingerprint;
+  stage_options.first_number = 2;
+  auto rest = run_on_recording(recording_dir, out, config, options, stage_options);
+  reports.insert(reports.end(), rest.begin(), rest.end());
+  write_run_summary(fs::absolute(bag), out, reports, seconds_since(start));
   return reports;
 }
 

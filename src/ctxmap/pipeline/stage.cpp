@@ -91,7 +91,8 @@ std::vector<StageReport> run_stages(const std::vector<Stage>& stages,
   fs::create_directories(run / "stages");
   FileHashes files(run / "stages" / "file_hashes.json");
   std::vector<StageReport> reports;
-  std::string upstream;
+  std::string upstream = options.upstream;
+  const std::size_t total = options.total != 0 ? options.total : stages.size();
   for (std::size_t k = 0; k < stages.size(); ++k) {
     const Stage& stage = stages[k];
     const std::string config_sha = reasoning::sha256_hex(stage.inputs.config);
@@ -102,7 +103,8 @@ std::vector<StageReport> run_stages(const std::vector<Stage>& stages,
     report.name = stage.name;
     const auto line = [&](const std::string& what) {
       if (!options.quiet)
-        std::cout << fmt::format("[{}/{}] {:<8} {}\n", k + 1, stages.size(), stage.name, what);
+        std::cout << fmt::format("[{}/{}] {:<8} {}\n", options.first_number + k, total, stage.name,
+                                 what);
     };
     if (auto summary = up_to_date(manifest, fp, run, files)) {
       report.skipped = true;
@@ -141,6 +143,7 @@ std::vector<StageReport> run_stages(const std::vector<Stage>& stages,
                        report.incomplete.empty() ? "" : "  INCOMPLETE: " + report.incomplete));
     }
     upstream = fp;
+    report.fingerprint = fp;
     reports.push_back(std::move(report));
   }
   files.save();

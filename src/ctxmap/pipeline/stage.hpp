@@ -56,14 +56,20 @@ struct StageReport {
   std::string name;
   bool skipped = false;
   double wall_s = 0.0;
-  nlohmann::json summary;  // the stage's counts and metrics
-  std::string incomplete;  // see StageOutcome
+  nlohmann::json summary;   // the stage's counts and metrics
+  std::string incomplete;   // see StageOutcome
+  std::string fingerprint;  // what the next stage chains to (StageRunOptions::upstream)
 };
 
 struct StageRunOptions {
   std::filesystem::path run_dir;
   std::filesystem::path recording_dir;
   bool quiet = false;  // no per-stage lines on stdout
+  // A run in parts (`ctxmap run --bag`: the import, then the stages over the imported recording):
+  // the fingerprint of the stage before the first one, and the numbering of the lines.
+  std::string upstream;
+  std::size_t first_number = 1;
+  std::size_t total = 0;  // 0: stages.size()
 };
 
 // Runs (or skips) the stages in order. A stage that throws leaves no outputs behind (they would
