@@ -113,21 +113,25 @@ void Db3Reader::read_definitions() {
 }
 
 void Db3Reader::read_counts() {
-  // length() of a blob column reads the size from the row header, not the blob's pages: this is
-  // a pass over the table's leaf pages only.
-  auto s = db_.prepare(
-      "SELECT topic_id, COUNT(*), SUM(LENGTH(data)), MIN(timestamp), MAX(timestamp), MIN(id) "
-      "FROM messages GROUP BY topic_id");
+  // One pass, summed here: length() of a blob column reads the size from the row header, not the
+  // blob's overflow pages, whereas GROUP BY would copy every blob into its sorter first.
+  auto s = db_.prepare("SELECT topic_id, LENGTH(data), timestamp, id FROM messages");
   std::int64_t start = std::numeric_limits<std::int64_t>::max();
   std::int64_t end = std::numeric_limits<std::int64_t>::min();
+  std::int64_t last_id = std::numeric_limits<std::int64_t>::min();
+  std::size_t last_topic = 0;
   while (s.step()) {
-    TopicInfo& t = summary_.topics[topic_index(s.column_int(0), s.column_int(5))];
-    t.message_count = static_cast<std::uint64_t>(s.column_int(1));
-    t.bytes = static_cast<std::uint64_t>(s.column_int(2));
-    summary_.message_count += t.message_count;
-    start = std::min(start, s.column_int(3));
-    end = std::max(end, s.column_int(4));
+    const std::int64_t topic_id = s.column_int(0);
+    if (topic_id != last_id)
+      last_topic = topic_index(topic_id, s.column_int(3)), last_id = topic_id;
+    TopicInfo& t = summary_.topics[last_topic];
+    ++t.message_count;
+    t.bytes += static_cast<std::uint64_t>(s.column_int(1));
+    const std::int64_t time = s.column_int(2);
+    start = std::min(start, time);
+    end = std::max(end, time);
   }
+  for (const TopicInfo& t : summary_.topics) summary_.message_count += t.message_count;
   if (summary_.message_count > 0) {
     summary_.start_ns = start;
     summary_.end_ns = end;
