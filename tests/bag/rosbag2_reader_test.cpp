@@ -282,5 +282,36 @@ TEST(Rosbag2Reader, WarnsWhereMetadataDisagreesWithTheData) {
   EXPECT_EQ(read_all(*reader).size(), 40u);
 }
 
+// The layouts of older rosbag2 releases: no schema, metadata or message_definitions tables, no
+// QoS column (schema versions 1-2, Dashing/Eloquent), and a version-3 metadata.yaml whose paths
+// are relative to the bag directory's parent.
+TEST(Rosbag2Reader, ReadsTheLayoutsOfOlderRosbag2) {
+  testing::TempDir tmp("rosbag2");
+  const fs::path dir = tmp / "old_bag";
+  fs::create_directories(dir);
+  const fs::path db3 = dir / "old_bag_0.db3";
+  sql(db3,
+      "CREATE TABLE topics(id INTEGER PRIMARY KEY, name TEXT NOT NULL, type TEXT NOT NULL, "
+      "serialization_format TEXT NOT NULL);"
+      "CREATE TABLE messages(id INTEGER PRIMARY KEY, topic_id INTEGER NOT NULL, "
+      "timestamp INTEGER NOT NULL, data BLOB NOT NULL);"
+      "INSERT INTO topics VALUES (5, '/chatter', 'std_msgs/msg/String', 'cdr');"
+      "INSERT INTO messages (topic_id, timestamp, data) VALUES (5, 30, x'01'), (5, 10, x'02'),"
+      " (5, 20, x'03');");
+  test::spit(dir / "metadata.yaml",
+             "rosbag2_bagfile_information:\n  version: 3\n  storage_identifier: sqlite3\n"
+             "  relative_file_paths:\n    - old_bag/old_bag_0.db3\n  message_count: 3\n"
+             "  topics_with_message_count:\n    - topic_metadata: {name: /chatter, type: "
+             "std_msgs/msg/String, serialization_format: cdr}\n      message_count: 3\n");
+  auto reader = open_rosbag2(dir, nullptr);
+  EXPECT_TRUE(reader->warnings().empty()) << reader->warnings().front();
+  EXPECT_EQ(reader->summary().files, std::vector<fs::path>{db3});
+  ASSERT_EQ(reader->summary().topics.size(), 1u);
+  EXPECT_EQ(reader->summary().topics[0].offered_qos, "");
+  std::vector<std::int64_t> times;
+  for (const Message& m : read_all(*reader)) times.push_back(m.log_time_ns);
+  EXPECT_EQ(times, (std::vector<std::int64_t>{10, 20, 30}));  // no index: sorted by SQLite
+}
+
 }  // namespace
 }  // namespace ctxmap::bag

@@ -238,6 +238,10 @@ void SqliteBagWriter::close() {
 std::unique_ptr<BagWriter> create_rosbag2_sqlite(const fs::path& dir, const WriterOptions& options,
                                                  bool overwrite) {
   const fs::path target = bag_dir(dir);
+  if (options.storage != Storage::kSqlite3)
+    throw core::Error(
+        "create_rosbag2_sqlite writes sqlite3 storage, not " + to_string(options.storage),
+        {target.string(), 0, ""});
   if (options.compression == Compression::kLz4)
     throw core::Error(
         "a rosbag2 sqlite3 bag cannot be lz4-compressed: rosbag2 has only a zstd compressor "
