@@ -8,6 +8,8 @@
 #include "ctxmap/bag/rosbag2_metadata.hpp"
 #include "ctxmap/bag/rosbag2_writer.hpp"
 #include "ctxmap/core/error.hpp"
+#include "ctxmap/core/rng.hpp"
+#include "io/mutation.hpp"
 #include "rosbag2_test_util.hpp"
 #include "temp_dir.hpp"
 
@@ -311,6 +313,33 @@ TEST(Rosbag2Reader, ReadsTheLayoutsOfOlderRosbag2) {
   std::vector<std::int64_t> times;
   for (const Message& m : read_all(*reader)) times.push_back(m.log_time_ns);
   EXPECT_EQ(times, (std::vector<std::int64_t>{10, 20, 30}));  // no index: sorted by SQLite
+}
+
+// Random damage to a .db3 (and its metadata.yaml beside it): opening and reading may fail, but
+// only ever with core::Error.
+TEST(Rosbag2Reader, FuzzedBagsOnlyThrowCoreError) {
+  testing::TempDir tmp("rosbag2");
+  const fs::path db3 = small_bag(tmp / "bag");
+  const std::string good_db3 = test::slurp(db3);
+  const std::string good_yaml = test::slurp(tmp / "bag/metadata.yaml");
+  core::Rng rng(4242);
+  int failed = 0;
+  const int iterations = 200;
+  for (int it = 0; it < iterations; ++it) {
+    const bool yaml = it % 3 == 0;
+    test::spit(yaml ? tmp / "bag/metadata.yaml" : db3,
+               io::test::mutate(yaml ? good_yaml : good_db3, rng));
+    try {
+      auto reader = open_rosbag2(tmp / "bag", nullptr);
+      read_all(*reader);
+    } catch (const core::Error&) {
+      ++failed;
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << "iteration " << it << ": non-core exception " << e.what();
+    }
+    test::spit(yaml ? tmp / "bag/metadata.yaml" : db3, yaml ? good_yaml : good_db3);
+  }
+  EXPECT_GT(failed, iterations / 10);
 }
 
 }  // namespace
