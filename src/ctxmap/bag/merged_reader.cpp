@@ -179,28 +179,28 @@ void MergedReader::read_merged(const std::vector<Active>& active,
     for (auto& t : threads) t.join();
     threads.clear();
   };
-  for (std::size_t i = 0; i < active.size(); ++i) {
-    threads.emplace_back([&, i] {
-      try {
-        active[i].part->reader->read(active[i].topics, [&](const MessageView& m) {
-          std::unique_lock lock(mu);
-          if (stop) return false;
-          slots[i].pending = m;
-          cv.notify_all();
-          cv.wait(lock, [&] { return stop || !slots[i].pending; });
-          return !stop;
-        });
-      } catch (...) {
-        std::lock_guard lock(mu);
-        slots[i].error = std::current_exception();
-      }
+  const auto produce = [&](std::size_t i) {
+    try {
+      active[i].part->reader->read(active[i].topics, [&](const MessageView& m) {
+        std::unique_lock lock(mu);
+        if (stop) return false;
+        slots[i].pending = m;
+        cv.notify_all();
+        cv.wait(lock, [&] { return stop || !slots[i].pending; });
+        return !stop;
+      });
+    } catch (...) {
       std::lock_guard lock(mu);
-      slots[i].done = true;
-      slots[i].pending.reset();
-      cv.notify_all();
-    });
-  }
+      slots[i].error = std::current_exception();
+    }
+    std::lock_guard lock(mu);
+    slots[i].done = true;
+    slots[i].pending.reset();
+    cv.notify_all();
+  };
   try {
+    // Inside the try: should starting a thread fail, finish() still stops and joins the others.
+    for (std::size_t i = 0; i < active.size(); ++i) threads.emplace_back(produce, i);
     for (;;) {
       std::unique_lock lock(mu);
       cv.wait(lock, [&] {
