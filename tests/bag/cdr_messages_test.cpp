@@ -263,9 +263,15 @@ TEST(CdrMessages, OdometryAlignmentByHand) {
 }
 
 TEST(CdrMessages, BigEndianByHand) {
-  const Bytes be = {0x00, 0x00, 0x00, 0x00,  // CDR_BE
-                    0,    0,    0,    1,    0, 0,   0,   2,   0, 0, 0, 3, 'a', 'b', 0,
-                    0,    0,    0,    0,    4, 'p', 'n', 'g', 0, 0, 0, 0, 2,   7,   8};
+  // clang-format off
+  const Bytes be = {0x00, 0x00, 0x00, 0x00,           // CDR_BE, options 0
+                    0, 0, 0, 1,                       // stamp.sec = 1
+                    0, 0, 0, 2,                       // stamp.nanosec = 2
+                    0, 0, 0, 3, 'a', 'b', 0,          // frame_id "ab"
+                    0,                                // pad to 4
+                    0, 0, 0, 4, 'p', 'n', 'g', 0,     // format
+                    0, 0, 0, 2, 7, 8};                // data = {7, 8}
+  // clang-format on
   const CompressedImage d = decoded<CompressedImage>(be);
   EXPECT_EQ(d.header.stamp_ns, 1'000'000'002);
   EXPECT_EQ(d.header.frame_id, "ab");

@@ -221,6 +221,7 @@ TEST(MsgSchema, DifferenceFromTheTypedDecoder) {
   EXPECT_EQ(schema_difference(odom, MessageType<Odometry>::definition(), "nav_msgs/Odometry", "t"),
             "field pose.covariance: float64[9] in the bag, float64[36] expected");
   EXPECT_FALSE(schema_compatible(MessageType<Image>::definition(), scan));
+  EXPECT_EQ(schema_difference("", scan, type, "topic /scan"), "");  // nothing to compare
   // A schema that does not parse is the bag's error, naming the topic and line.
   try {
     schema_difference("std_msgs/Header header\nfloat32 angle_min\nfloat32[x] ranges\n", scan, type,

@@ -2,8 +2,9 @@
 // Decoding any CDR payload by its parsed message definition (msg_schema.hpp) into a generic value
 // tree: an object per message (fields in definition order), an array per array or sequence,
 // numbers (int64/uint64 exact), booleans and strings. ROS 1 time and duration become
-// {"sec", "nsec"} objects. For bags of types ctxmap has no struct for (bag info, tests); the typed
-// decoders of cdr_messages.hpp are the fast path.
+// {"sec", "nsec"} objects. Strings hold the bytes as written, which need not be UTF-8: dump with
+// nlohmann::json::error_handler_t::replace. For bags of types ctxmap has no struct for (bag info,
+// tests); the typed decoders of cdr_messages.hpp are the fast path.
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <span>

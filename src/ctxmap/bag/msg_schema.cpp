@@ -458,6 +458,7 @@ std::string schema_difference(const MsgSchema& actual, const MsgSchema& expected
 std::string schema_difference(std::string_view bag_schema, std::string_view expected_definition,
                               std::string_view type_name, std::string_view source,
                               SchemaDialect dialect) {
+  if (bag_schema.find_first_not_of(" \t\r\n") == std::string_view::npos) return "";
   const MsgSchema actual = parse_msg_schema(bag_schema, type_name, dialect, source);
   const MsgSchema expected =
       parse_msg_schema(expected_definition, type_name, SchemaDialect::kRos2, "expected definition");

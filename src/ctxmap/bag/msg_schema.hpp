@@ -89,9 +89,11 @@ MsgSchema parse_msg_schema(std::string_view text, std::string_view type_name = "
 // comments and string/sequence bounds do not count).
 std::string schema_difference(const MsgSchema& actual, const MsgSchema& expected);
 
-// The same from texts, as an importer checks a topic: bag_schema as the bag carries it for a topic
-// of type type_name, expected_definition the typed decoder's (MessageType<T>::definition()).
-// source names the topic in the error thrown when bag_schema does not parse.
+// The same from texts, as an importer checks a topic before decoding it with a typed decoder:
+//   schema_difference(topic.schema, MessageType<T>::definition(), topic.type,
+//                     "topic " + topic.name, schema_dialect(topic.schema_encoding))
+// An empty bag_schema (rosbag2 sqlite3 bags carry none) has nothing to compare and gives "".
+// A bag_schema that does not parse throws core::Error "<source>:<line>: ..." (one line).
 std::string schema_difference(std::string_view bag_schema, std::string_view expected_definition,
                               std::string_view type_name, std::string_view source,
                               SchemaDialect dialect = SchemaDialect::kRos2);
