@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "cdr_samples.hpp"
 #include "cdr_test_bags.hpp"
 #include "ctxmap/bag/cdr_messages.hpp"
 #include "ctxmap/bag/cdr_writer.hpp"
@@ -13,13 +14,6 @@
 #include "ctxmap/core/error.hpp"
 
 namespace ctxmap::bag {
-
-LaserScan sample_scan();
-CameraInfo sample_camera_info();
-Odometry sample_odometry();
-TfMessage sample_tf();
-Image sample_image();
-
 namespace {
 
 using nlohmann::json;
@@ -32,7 +26,7 @@ json dynamic(const T& message, std::size_t* consumed = nullptr) {
 }
 
 TEST(CdrDynamic, DecodesTypedPayloadsByTheirDefinitions) {
-  const LaserScan scan = sample_scan();
+  const LaserScan scan = test::sample_scan();
   std::size_t consumed = 0;
   const json j = dynamic(scan, &consumed);
   EXPECT_EQ(consumed, cdr::encode(scan).size());
@@ -43,7 +37,7 @@ TEST(CdrDynamic, DecodesTypedPayloadsByTheirDefinitions) {
   EXPECT_EQ(j["ranges"].get<std::vector<float>>(), scan.ranges);
   EXPECT_EQ(j["intensities"].get<std::vector<float>>(), scan.intensities);
 
-  const json cam = dynamic(sample_camera_info());
+  const json cam = dynamic(test::sample_camera_info());
   EXPECT_EQ(cam["distortion_model"], "rational_polynomial");
   EXPECT_EQ(cam["d"].size(), 8u);
   EXPECT_EQ(cam["k"][8], 108.0);
@@ -52,7 +46,7 @@ TEST(CdrDynamic, DecodesTypedPayloadsByTheirDefinitions) {
   EXPECT_EQ(cam["roi"]["width"], 40);
   EXPECT_EQ(cam["roi"]["do_rectify"], true);
 
-  const json odom = dynamic(sample_odometry());
+  const json odom = dynamic(test::sample_odometry());
   EXPECT_EQ(odom["child_frame_id"], "base_link");
   EXPECT_EQ(odom["pose"]["pose"]["position"]["y"], -2.5);
   EXPECT_EQ(odom["pose"]["pose"]["orientation"]["w"], 0.92387953251128674);
@@ -60,17 +54,17 @@ TEST(CdrDynamic, DecodesTypedPayloadsByTheirDefinitions) {
   EXPECT_EQ(odom["twist"]["twist"]["angular"]["z"], -0.2);
   EXPECT_EQ(odom["twist"]["covariance"][1], -0.02);
 
-  const json tf = dynamic(sample_tf());
+  const json tf = dynamic(test::sample_tf());
   ASSERT_EQ(tf["transforms"].size(), 2u);
   EXPECT_EQ(tf["transforms"][1]["child_frame_id"], "odom");
   EXPECT_EQ(tf["transforms"][1]["header"]["frame_id"], "map");
   EXPECT_EQ(tf["transforms"][0]["transform"]["translation"]["z"], 0.3);
   EXPECT_EQ(tf["transforms"][0]["transform"]["rotation"]["z"], 1.0);
 
-  const json image = dynamic(sample_image());
+  const json image = dynamic(test::sample_image());
   EXPECT_EQ(image["encoding"], "rgb8");
   EXPECT_EQ(image["step"], 9);
-  EXPECT_EQ(image["data"].get<Bytes>(), sample_image().data);
+  EXPECT_EQ(image["data"].get<Bytes>(), test::sample_image().data);
 }
 
 TEST(CdrDynamic, BigEndianAndRos1Time) {

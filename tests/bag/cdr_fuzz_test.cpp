@@ -5,6 +5,7 @@
 
 #include <functional>
 
+#include "cdr_samples.hpp"
 #include "cdr_test_bags.hpp"
 #include "ctxmap/bag/cdr_dynamic.hpp"
 #include "ctxmap/bag/cdr_messages.hpp"
@@ -14,15 +15,6 @@
 #include "io/mutation.hpp"
 
 namespace ctxmap::bag {
-
-LaserScan sample_scan();
-Image sample_image();
-CompressedImage sample_compressed();
-CameraInfo sample_camera_info();
-Odometry sample_odometry();
-TfMessage sample_tf();
-StringMessage sample_string();
-
 namespace {
 
 using Bytes = std::vector<std::uint8_t>;
@@ -66,13 +58,13 @@ struct Case {
 };
 
 std::vector<Case> cases() {
-  return {{"LaserScan", cdr::encode(sample_scan()), decoder<LaserScan>()},
-          {"Image", cdr::encode(sample_image()), decoder<Image>()},
-          {"CompressedImage", cdr::encode(sample_compressed()), decoder<CompressedImage>()},
-          {"CameraInfo", cdr::encode(sample_camera_info()), decoder<CameraInfo>()},
-          {"Odometry", cdr::encode(sample_odometry()), decoder<Odometry>()},
-          {"TfMessage", cdr::encode(sample_tf()), decoder<TfMessage>()},
-          {"StringMessage", cdr::encode(sample_string()), decoder<StringMessage>()}};
+  return {{"LaserScan", cdr::encode(test::sample_scan()), decoder<LaserScan>()},
+          {"Image", cdr::encode(test::sample_image()), decoder<Image>()},
+          {"CompressedImage", cdr::encode(test::sample_compressed()), decoder<CompressedImage>()},
+          {"CameraInfo", cdr::encode(test::sample_camera_info()), decoder<CameraInfo>()},
+          {"Odometry", cdr::encode(test::sample_odometry()), decoder<Odometry>()},
+          {"TfMessage", cdr::encode(test::sample_tf()), decoder<TfMessage>()},
+          {"StringMessage", cdr::encode(test::sample_string()), decoder<StringMessage>()}};
 }
 
 TEST(CdrFuzz, MutatedPayloadsOnlyThrowCoreError) {

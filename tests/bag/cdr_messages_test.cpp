@@ -8,6 +8,7 @@
 #include <cmath>
 #include <limits>
 
+#include "cdr_samples.hpp"
 #include "ctxmap/bag/cdr_writer.hpp"
 #include "ctxmap/core/error.hpp"
 
@@ -41,96 +42,8 @@ void expect_quat(const Quaternion& a, const Quaternion& b) {
   EXPECT_EQ(a.w, b.w);
 }
 
-}  // namespace
-
-// Shared with the fuzz test: one message of each type with every field set to a distinct value.
-LaserScan sample_scan() {
-  LaserScan m;
-  m.header = {1'700'000'000'123'456'789, "laser_front"};
-  m.angle_min = -2.1f;
-  m.angle_max = 2.2f;
-  m.angle_increment = 0.01f;
-  m.time_increment = 1e-5f;
-  m.scan_time = 0.1f;
-  m.range_min = 0.05f;
-  m.range_max = 30.0f;
-  for (int i = 0; i < 13; ++i) m.ranges.push_back(0.5f * static_cast<float>(i) + 0.25f);
-  m.ranges[3] = std::numeric_limits<float>::infinity();
-  m.intensities = {1.0f, 2.0f, 3.0f};
-  return m;
-}
-
-Image sample_image() {
-  Image m;
-  m.header = {42, "camera_optical"};
-  m.height = 2;
-  m.width = 3;
-  m.encoding = "rgb8";
-  m.is_bigendian = 0;
-  m.step = 9;
-  for (int i = 0; i < 18; ++i) m.data.push_back(static_cast<std::uint8_t>(i * 13));
-  return m;
-}
-
-CompressedImage sample_compressed() {
-  CompressedImage m;
-  m.header = {-5, "cam"};
-  m.format = "rgb8; jpeg compressed bgr8";
-  m.data = {0xff, 0xd8, 0xff, 0xe0, 1, 2, 3};
-  return m;
-}
-
-CameraInfo sample_camera_info() {
-  CameraInfo m;
-  m.header = {7'000'000'001, "camera_optical"};
-  m.height = 480;
-  m.width = 640;
-  m.distortion_model = "rational_polynomial";
-  m.d = {0.1, -0.2, 0.001, 0.002, 0.03, 0.4, 0.5, 0.6};
-  for (int i = 0; i < 9; ++i) m.k[i] = 100.0 + i;
-  for (int i = 0; i < 9; ++i) m.r[i] = i % 4 == 0 ? 1.0 : 0.0;
-  for (int i = 0; i < 12; ++i) m.p[i] = 200.0 + i;
-  m.binning_x = 1;
-  m.binning_y = 2;
-  m.roi = {10, 20, 30, 40, true};
-  return m;
-}
-
-Odometry sample_odometry() {
-  Odometry m;
-  m.header = {123, "odom"};
-  m.child_frame_id = "base_link";
-  m.pose.position = {1.5, -2.5, 0.125};
-  m.pose.orientation = {0.0, 0.0, 0.38268343236508978, 0.92387953251128674};
-  for (int i = 0; i < 36; ++i) m.pose_covariance[i] = 0.01 * i;
-  m.twist.linear = {0.3, 0.0, 0.0};
-  m.twist.angular = {0.0, 0.0, -0.2};
-  for (int i = 0; i < 36; ++i) m.twist_covariance[i] = -0.02 * i;
-  return m;
-}
-
-TfMessage sample_tf() {
-  TfMessage m;
-  TransformStamped a;
-  a.header = {99, "base_link"};
-  a.child_frame_id = "laser_front";
-  a.transform = {{0.2, 0.0, 0.3}, {0.0, 0.0, 1.0, 0.0}};
-  TransformStamped b = a;
-  b.header.frame_id = "map";
-  b.child_frame_id = "odom";
-  b.transform.translation = {-1.0, 2.0, 0.0};
-  m.transforms = {a, b};
-  return m;
-}
-
-StringMessage sample_string() {
-  return {"Hello, world! 7"};
-}
-
-namespace {
-
 TEST(CdrMessages, LaserScanRoundTrip) {
-  const LaserScan m = sample_scan();
+  const LaserScan m = test::sample_scan();
   const LaserScan d = decoded<LaserScan>(cdr::encode(m));
   expect_header(d.header, m.header);
   EXPECT_EQ(d.angle_min, m.angle_min);
@@ -145,7 +58,7 @@ TEST(CdrMessages, LaserScanRoundTrip) {
 }
 
 TEST(CdrMessages, ImageRoundTrip) {
-  const Image m = sample_image();
+  const Image m = test::sample_image();
   const Image d = decoded<Image>(cdr::encode(m));
   expect_header(d.header, m.header);
   EXPECT_EQ(d.height, m.height);
@@ -157,7 +70,7 @@ TEST(CdrMessages, ImageRoundTrip) {
 }
 
 TEST(CdrMessages, CompressedImageRoundTrip) {
-  const CompressedImage m = sample_compressed();
+  const CompressedImage m = test::sample_compressed();
   const CompressedImage d = decoded<CompressedImage>(cdr::encode(m));
   expect_header(d.header, m.header);
   EXPECT_EQ(d.format, m.format);
@@ -165,7 +78,7 @@ TEST(CdrMessages, CompressedImageRoundTrip) {
 }
 
 TEST(CdrMessages, CameraInfoRoundTrip) {
-  const CameraInfo m = sample_camera_info();
+  const CameraInfo m = test::sample_camera_info();
   const CameraInfo d = decoded<CameraInfo>(cdr::encode(m));
   expect_header(d.header, m.header);
   EXPECT_EQ(d.height, m.height);
@@ -185,7 +98,7 @@ TEST(CdrMessages, CameraInfoRoundTrip) {
 }
 
 TEST(CdrMessages, OdometryRoundTrip) {
-  const Odometry m = sample_odometry();
+  const Odometry m = test::sample_odometry();
   const Odometry d = decoded<Odometry>(cdr::encode(m));
   expect_header(d.header, m.header);
   EXPECT_EQ(d.child_frame_id, m.child_frame_id);
@@ -198,7 +111,7 @@ TEST(CdrMessages, OdometryRoundTrip) {
 }
 
 TEST(CdrMessages, TfMessageRoundTrip) {
-  const TfMessage m = sample_tf();
+  const TfMessage m = test::sample_tf();
   const TfMessage d = decoded<TfMessage>(cdr::encode(m));
   ASSERT_EQ(d.transforms.size(), m.transforms.size());
   for (std::size_t i = 0; i < m.transforms.size(); ++i) {
@@ -211,7 +124,7 @@ TEST(CdrMessages, TfMessageRoundTrip) {
 }
 
 TEST(CdrMessages, StringRoundTrip) {
-  EXPECT_EQ(decoded<StringMessage>(cdr::encode(sample_string())).data, "Hello, world! 7");
+  EXPECT_EQ(decoded<StringMessage>(cdr::encode(test::sample_string())).data, "Hello, world! 7");
   EXPECT_EQ(decoded<StringMessage>(cdr::encode(StringMessage{})).data, "");
 }
 
@@ -280,7 +193,7 @@ TEST(CdrMessages, BigEndianByHand) {
 }
 
 TEST(CdrMessages, BigEndianLaserScan) {
-  const LaserScan m = sample_scan();
+  const LaserScan m = test::sample_scan();
   cdr::Writer w(cdr::ByteOrder::kBig);
   w.i32(static_cast<std::int32_t>(m.header.stamp_ns / 1'000'000'000));
   w.u32(static_cast<std::uint32_t>(m.header.stamp_ns % 1'000'000'000));
