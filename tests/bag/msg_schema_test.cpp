@@ -232,6 +232,33 @@ TEST(MsgSchema, DifferenceFromTheTypedDecoder) {
   }
 }
 
+// nav_msgs/Odometry as its .msg files spell it: short names inside the geometry_msgs blocks
+// (resolved in the block's own package), comments, dependency order of a depth-first writer.
+TEST(MsgSchema, ShortNamesInDependencyBlocks) {
+  const std::string sep =
+      "================================================================================\n";
+  const std::string text =
+      "# odometry\nstd_msgs/Header header\nstring child_frame_id\n"
+      "geometry_msgs/PoseWithCovariance pose\ngeometry_msgs/TwistWithCovariance twist\n" +
+      sep + "MSG: std_msgs/Header\nbuiltin_interfaces/Time stamp\nstring frame_id\n" + sep +
+      "MSG: builtin_interfaces/Time\nint32 sec\nuint32 nanosec\n" + sep +
+      "MSG: geometry_msgs/PoseWithCovariance\nPose pose\n# row-major\nfloat64[36] covariance\n" +
+      sep + "MSG: geometry_msgs/Pose\nPoint position\nQuaternion orientation\n" + sep +
+      "MSG: geometry_msgs/Point\nfloat64 x\nfloat64 y\nfloat64 z\n" + sep +
+      "MSG: geometry_msgs/Quaternion\nfloat64 x 0\nfloat64 y 0\nfloat64 z 0\nfloat64 w 1\n" + sep +
+      "MSG: geometry_msgs/TwistWithCovariance\nTwist twist\nfloat64[36] covariance\n" + sep +
+      "MSG: geometry_msgs/Twist\nVector3  linear\nVector3  angular\n" + sep +
+      "MSG: geometry_msgs/Vector3\nfloat64 x\nfloat64 y\nfloat64 z\n";
+  EXPECT_EQ(schema_difference(text, MessageType<Odometry>::definition(), "nav_msgs/msg/Odometry",
+                              "topic /odom"),
+            "");
+  std::string swapped = text;
+  swapped.replace(swapped.find("Twist twist"), 11, "Pose twist");
+  EXPECT_EQ(schema_difference(swapped, MessageType<Odometry>::definition(), "nav_msgs/msg/Odometry",
+                              "topic /odom"),
+            "field twist.twist: geometry_msgs/Pose in the bag, geometry_msgs/Twist expected");
+}
+
 TEST(MsgSchema, RealMcapSchemas) {
   const auto dir = test::rosbag2_data();
   if (!std::filesystem::exists(dir)) GTEST_SKIP() << "no real bags in " << dir;

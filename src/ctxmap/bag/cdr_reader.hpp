@@ -1,6 +1,7 @@
 #pragma once
 // Reading XCDR1 (plain CDR) payloads as ROS 2 writes them: a 4-byte encapsulation header (0x00 0x00
-// big endian, 0x00 0x01 little endian, then two options bytes), then the fields, each primitive
+// big endian, 0x00 0x01 little endian, then two options bytes, which are ignored: they at most
+// count padding at the end), then the fields, each primitive
 // aligned to its own size (8 for 64-bit types) counted from the end of the header. Every read is
 // bounds-checked and throws core::Error naming the offset (and the field, when the caller said
 // which one it reads); a count is checked against the bytes left before anything is allocated.
