@@ -252,6 +252,11 @@ TEST(MsgSchema, ShortNamesInDependencyBlocks) {
   EXPECT_EQ(schema_difference(text, MessageType<Odometry>::definition(), "nav_msgs/msg/Odometry",
                               "topic /odom"),
             "");
+  std::string renamed = text;
+  renamed.replace(renamed.find("Point position"), 14, "Point place");
+  EXPECT_EQ(schema_difference(renamed, MessageType<Odometry>::definition(), "nav_msgs/msg/Odometry",
+                              "topic /odom"),
+            "field 1 of pose.pose is place in the bag, position expected");
   std::string swapped = text;
   swapped.replace(swapped.find("Twist twist"), 11, "Pose twist");
   EXPECT_EQ(schema_difference(swapped, MessageType<Odometry>::definition(), "nav_msgs/msg/Odometry",

@@ -333,7 +333,7 @@ class Resolver {
         if (!types_.contains(f.type)) pending.push_back(add_builtin(f.type, f.line));
       }
     }
-    std::map<std::string, int> state;  // 1: on the path, 2: done
+    std::map<std::string, int> state;  // see visit
     for (const auto& [name, def] : types_)
       if (state[name] == 0) visit(name, state);
     return std::move(types_);
@@ -413,7 +413,8 @@ std::string difference(const MsgSchema& a, const MsgDefinition& da, const MsgSch
     const MsgField& fb = db.fields[i];
     const std::string path = prefix + fb.name;
     if (fa.name != fb.name)
-      return "field " + std::to_string(i + 1) + (prefix.empty() ? "" : " of " + prefix) + " is " +
+      return "field " + std::to_string(i + 1) +
+             (prefix.empty() ? "" : " of " + prefix.substr(0, prefix.size() - 1)) + " is " +
              fa.name + " in the bag, " + fb.name + " expected";
     const bool kinds_match =
         fa.kind == fb.kind && (fa.kind != FieldKind::kMessage || fa.type == fb.type);
