@@ -31,7 +31,11 @@ struct Db3Message {
 // Every message of a rosbag2 .db3 file, in id order, with its topic's name and type.
 inline std::vector<Db3Message> read_db3(const std::filesystem::path& file) {
   sqlite3* db = nullptr;
-  if (sqlite3_open_v2(file.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) {
+  // immutable: a WAL-mode bag opened read-only would still get -shm/-wal files beside it, and
+  // the shared data is read-only.
+  const std::string uri = "file:" + std::filesystem::absolute(file).string() + "?immutable=1";
+  if (sqlite3_open_v2(uri.c_str(), &db, SQLITE_OPEN_READONLY | SQLITE_OPEN_URI, nullptr) !=
+      SQLITE_OK) {
     sqlite3_close(db);
     throw std::runtime_error("cannot open " + file.string());
   }
