@@ -14,10 +14,20 @@ namespace {
 // before allocating it, so a damaged header cannot exhaust memory.
 constexpr std::uint64_t kMaxDecompressedBytes = std::uint64_t{2} << 30;
 
-void check_expected(const char* codec, std::uint64_t expected_size) {
+// Neither codec can expand its input beyond a fixed ratio: a zstd block (at most 128 KiB out)
+// takes at least 4 bytes in (an RLE block), an LZ4 sequence at most about 255 bytes per byte in.
+// A stated size beyond that is a damaged header, refused before anything is allocated for it.
+void check_expected(const char* codec, std::uint64_t expected_size, std::uint64_t input_size) {
   if (expected_size > kMaxDecompressedBytes)
     throw core::Error(std::string(codec) + ": the stated decompressed size " +
                       std::to_string(expected_size) + " bytes exceeds the 2 GiB ctxmap reads");
+  const bool zstd = codec[0] == 'z';
+  const std::uint64_t bound =
+      zstd ? (input_size / 4 + 1) * (std::uint64_t{128} << 10) : input_size * 256 + (1u << 16);
+  if (expected_size > bound)
+    throw core::Error(std::string(codec) + ": the stated decompressed size " +
+                      std::to_string(expected_size) + " bytes is more than " +
+                      std::to_string(input_size) + " compressed bytes can hold");
 }
 
 std::vector<std::uint8_t> zstd_compress(std::span<const std::uint8_t> data) {
@@ -30,7 +40,7 @@ std::vector<std::uint8_t> zstd_compress(std::span<const std::uint8_t> data) {
 
 std::vector<std::uint8_t> zstd_decompress(std::span<const std::uint8_t> data,
                                           std::uint64_t expected_size) {
-  check_expected("zstd", expected_size);
+  check_expected("zstd", expected_size, data.size());
   std::vector<std::uint8_t> out(expected_size);
   const std::size_t n = ZSTD_decompress(out.data(), out.size(), data.data(), data.size());
   if (ZSTD_isError(n)) throw core::Error(std::string("zstd: ") + ZSTD_getErrorName(n));
@@ -64,7 +74,7 @@ std::vector<std::uint8_t> lz4_compress(std::span<const std::uint8_t> data) {
 
 std::vector<std::uint8_t> lz4_decompress(std::span<const std::uint8_t> data,
                                          std::uint64_t expected_size) {
-  check_expected("lz4", expected_size);
+  check_expected("lz4", expected_size, data.size());
   Lz4Context ctx;
   std::vector<std::uint8_t> out(expected_size);
   std::size_t in_pos = 0;
