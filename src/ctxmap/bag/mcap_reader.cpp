@@ -10,6 +10,7 @@
 #include <map>
 #include <optional>
 #include <queue>
+#include <set>
 
 #include "ctxmap/bag/compression.hpp"
 #include "ctxmap/bag/crc32.hpp"
@@ -333,16 +334,26 @@ void McapReader::load_summary(const Footer& footer, std::uint64_t footer_offset)
   }
 }
 
+// Counts come from the message indexes. Bytes come from the gaps between indexed messages, except
+// in a chunk where a channel appears for the first time: writers put its Schema and Channel
+// records there, between messages, so that chunk is loaded and its messages measured.
 void McapReader::count_from_message_indexes() {
+  std::vector<const ChunkIndex*> in_file_order;
+  for (const ChunkIndex& ci : chunks_) in_file_order.push_back(&ci);
+  std::sort(in_file_order.begin(), in_file_order.end(), [](const auto* a, const auto* b) {
+    return a->chunk_start_offset < b->chunk_start_offset;
+  });
   std::vector<std::uint8_t> bytes;
   std::vector<std::pair<std::uint64_t, std::size_t>> offsets;  // (offset in chunk, topic)
-  for (const ChunkIndex& ci : chunks_) {
-    const std::uint64_t start = ci.chunk_start_offset + ci.chunk_length;
-    if (ci.chunk_start_offset > file_.size() || !file_.fits(start, ci.message_index_length))
-      fail(ci.chunk_start_offset,
+  std::set<std::uint16_t> seen;
+  for (const ChunkIndex* ci : in_file_order) {
+    const std::uint64_t start = ci->chunk_start_offset + ci->chunk_length;
+    if (ci->chunk_start_offset > file_.size() || !file_.fits(start, ci->message_index_length))
+      fail(ci->chunk_start_offset,
            "ChunkIndex: the chunk's message indexes lie past the file's end");
-    file_.read(start, ci.message_index_length, bytes);
+    file_.read(start, ci->message_index_length, bytes);
     offsets.clear();
+    bool fresh = false;
     std::uint64_t pos = 0;
     RecordView r;
     while (at(start + pos, [&] { return next_record(bytes, pos, r); })) {
@@ -352,18 +363,25 @@ void McapReader::count_from_message_indexes() {
       if (ch == channel_topic_.end())
         fail(start + r.offset, "MessageIndex: channel " + std::to_string(mi.channel_id) +
                                    " has no Channel record in the summary");
+      fresh |= seen.insert(mi.channel_id).second;
       for (const auto& [time, offset] : mi.records) {
-        if (offset >= ci.uncompressed_size)
+        if (offset >= ci->uncompressed_size)
           fail(start + r.offset,
                "MessageIndex: offset " + std::to_string(offset) + " lies outside its chunk");
         offsets.emplace_back(offset, ch->second);
         count(Entry{time, time, ch->second, 0, 0});
       }
     }
+    if (fresh) {
+      LoadedChunk chunk;
+      load_chunk(*ci, chunk, Filter{}, nullptr);
+      for (const Entry& e : chunk.entries) summary_.topics[e.topic].bytes += e.data_size;
+      continue;
+    }
     std::sort(offsets.begin(), offsets.end());
     for (std::size_t i = 0; i < offsets.size(); ++i) {
       const std::uint64_t end =
-          i + 1 < offsets.size() ? offsets[i + 1].first : ci.uncompressed_size;
+          i + 1 < offsets.size() ? offsets[i + 1].first : ci->uncompressed_size;
       const std::uint64_t gap = end - offsets[i].first;
       summary_.topics[offsets[i].second].bytes += gap > kMessageFraming ? gap - kMessageFraming : 0;
     }

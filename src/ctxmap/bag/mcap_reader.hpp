@@ -4,10 +4,12 @@
 // chunks merged into log-time order; a file without summary or footer, or one cut short by a
 // crashed recorder, is scanned sequentially, with a warning saying where its readable part ends.
 //
-// Per-topic byte counts: from the message indexes when every chunk has them (each message's size
-// is the gap to the next indexed record in its chunk, less the Message record's 31 bytes of
-// framing; a Schema or Channel record written inside a chunk between two messages adds its size to
-// the message before it), otherwise from a scan of every chunk at open.
+// Per-topic byte counts, when every chunk has message indexes: in a chunk where a channel first
+// appears (where writers put Schema and Channel records between messages) its messages are
+// measured; elsewhere each message's size is the gap to the next indexed message in its chunk,
+// less the Message record's 31 bytes of framing (a writer that repeats Schema or Channel records
+// in later chunks inflates the message before them by their size). Without message indexes, or
+// without the summary, every chunk is read at open and the bytes are exact.
 //
 // CRCs checked when non-zero: each chunk's uncompressed_crc, the Footer's summary CRC at open, and
 // the DataEnd data-section CRC whenever a read covers the data section from its start in file
