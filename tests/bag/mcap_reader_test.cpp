@@ -5,11 +5,13 @@
 #include <gtest/gtest.h>
 #include <yaml-cpp/yaml.h>
 
+#include <cstring>
 #include <fstream>
 
 #include "ctxmap/bag/mcap_writer.hpp"
 #include "ctxmap/core/error.hpp"
 #include "ctxmap/core/rng.hpp"
+#include "io/mutation.hpp"
 #include "temp_dir.hpp"
 
 namespace ctxmap::bag {
@@ -24,7 +26,10 @@ Bytes read_bytes(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
   return Bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
+// Removes before writing: rewriting a file in place makes ext4 flush it to disk on close, which
+// would make the loops below disk-bound.
 void write_bytes(const fs::path& p, std::span<const std::uint8_t> b) {
+  fs::remove(p);
   std::ofstream(p, std::ios::binary)
       .write(reinterpret_cast<const char*>(b.data()), static_cast<std::streamsize>(b.size()));
 }
@@ -81,7 +86,8 @@ void check_against_metadata(const fs::path& bag, const fs::path& metadata_yaml) 
     EXPECT_EQ(it->encoding, Encoding::kCdr);
     EXPECT_EQ(it->schema_encoding, "ros2msg");
     EXPECT_FALSE(it->schema.empty());
-    // The bag's QoS and metadata.yaml's differ in how they spell infinite durations; policies agree.
+    // The bag's QoS and metadata.yaml's differ in how they spell infinite durations; policies
+    // agree.
     const std::string qos = md["offered_qos_profiles"].as<std::string>();
     for (const std::string key : {"reliability: ", "durability: ", "history: "}) {
       const auto at = qos.find(key);
@@ -141,6 +147,157 @@ TEST(McapReader, TopicFilterReadsOnlyThoseTopics) {
   const auto got = read_all(*reader, {t});
   EXPECT_EQ(got.size(), 10u);
   for (const Got& g : got) EXPECT_EQ(g.topic, t);
+}
+
+// --- Damage --------------------------------------------------------------------------------------
+
+std::uint64_t first_chunk_offset(const Bytes& file) {
+  std::uint64_t pos = 8;
+  while (pos + 9 <= file.size() && file[pos] != 0x06) {
+    std::uint64_t len;
+    std::memcpy(&len, &file[pos + 1], 8);
+    pos += 9 + len;
+  }
+  return pos;
+}
+
+TEST(McapReader, TruncatedAtEveryOffsetWarnsAndKeepsTheReadablePrefix) {
+  testing::TempDir dir("mcap-trunc");
+  const Bytes file = read_bytes(small_bag(dir.path()));
+  const auto full = read_all(*open_mcap(dir / "small.mcap"));
+  ASSERT_EQ(full.size(), 40u);
+  std::size_t previous = 0;
+  for (std::size_t cut = 8; cut < file.size(); cut += 3) {
+    const fs::path p = dir / "cut.mcap";
+    write_bytes(p, std::span(file).first(cut));
+    std::unique_ptr<BagReader> r;
+    ASSERT_NO_THROW(r = open_mcap(p)) << "cut at " << cut;
+    const auto got = read_all(*r);
+    ASSERT_FALSE(r->warnings().empty()) << "cut at " << cut;
+    EXPECT_FALSE(r->summary().indexed);
+    ASSERT_LE(got.size(), full.size());
+    // The readable part is a prefix of the bag, growing with the cut.
+    EXPECT_TRUE(std::equal(got.begin(), got.end(), full.begin())) << "cut at " << cut;
+    EXPECT_GE(got.size(), previous) << "cut at " << cut;
+    EXPECT_EQ(r->summary().message_count, got.size()) << "cut at " << cut;
+    previous = got.size();
+    const std::string w = r->warnings().back();
+    if (w.find("truncated") != std::string::npos)
+      EXPECT_NE(w.find(std::to_string(got.size()) + " messages read"), std::string::npos) << w;
+  }
+  EXPECT_EQ(previous, full.size());  // cut inside the summary: every message is still there
+  write_bytes(dir / "tiny.mcap", std::span(file).first(5));
+  EXPECT_THROW(open_mcap(dir / "tiny.mcap"), core::Error);
+}
+
+TEST(McapReader, FlippedByteInAChunkIsACrcErrorNamingFileAndOffset) {
+  testing::TempDir dir("mcap-flip");
+  Bytes file = read_bytes(small_bag(dir.path()));
+  const std::uint64_t chunk = first_chunk_offset(file);
+  file[chunk + 9 + 40 + 60] ^= 0x10;  // inside the first message's payload
+  const fs::path p = dir / "flip.mcap";
+  write_bytes(p, file);
+  try {
+    read_all(*open_mcap(p));
+    FAIL() << "no error";
+  } catch (const core::Error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("flip.mcap"), std::string::npos) << what;
+    EXPECT_NE(what.find("uncompressed_crc"), std::string::npos) << what;
+    EXPECT_NE(what.find("byte offset " + std::to_string(chunk)), std::string::npos) << what;
+  }
+}
+
+TEST(McapReader, DamagedMessageIndexFailsTheDataSectionCrc) {
+  testing::TempDir dir("mcap-datacrc");
+  Bytes file = read_bytes(small_bag(dir.path()));
+  const std::uint64_t chunk = first_chunk_offset(file);
+  std::uint64_t len;
+  std::memcpy(&len, &file[chunk + 1], 8);
+  const std::uint64_t index = chunk + 9 + len;
+  ASSERT_EQ(file[index], 0x07);
+  file[index + 9 + 2 + 4 + 1] ^= 0x01;  // a log time in the first message index
+  write_bytes(dir / "d.mcap", file);
+  const auto r = open_mcap(dir / "d.mcap");
+  try {
+    read_all(*r);
+    FAIL() << "no error";
+  } catch (const core::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("data section CRC"), std::string::npos) << e.what();
+  }
+}
+
+TEST(McapReader, UnknownCompressionIsAnErrorNamingIt) {
+  testing::TempDir dir("mcap-comp");
+  Bytes file = read_bytes(small_bag(dir.path(), Compression::kZstd));
+  const std::uint64_t chunk = first_chunk_offset(file);
+  const std::uint64_t name = chunk + 9 + 28 + 4;
+  ASSERT_EQ(std::string(file.begin() + name, file.begin() + name + 4), "zstd");
+  file[name + 3] = 'x';
+  write_bytes(dir / "c.mcap", file);
+  try {
+    read_all(*open_mcap(dir / "c.mcap"));
+    FAIL() << "no error";
+  } catch (const core::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("unknown compression 'zstx'"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(McapReader, FileWithoutSummaryIsScannedWithAWarning) {
+  testing::TempDir dir("mcap-nosum");
+  const Bytes file = read_bytes(small_bag(dir.path()));
+  const auto full = read_all(*open_mcap(dir / "small.mcap"));
+  // Keep the data section through DataEnd, then a Footer that states no summary.
+  std::uint64_t pos = 8;
+  while (file[pos] != 0x0F) {
+    std::uint64_t len;
+    std::memcpy(&len, &file[pos + 1], 8);
+    pos += 9 + len;
+  }
+  Bytes cut(file.begin(), file.begin() + static_cast<std::ptrdiff_t>(pos + 13));
+  const Bytes footer = {0x02, 20, 0, 0, 0, 0, 0, 0, 0};
+  cut.insert(cut.end(), footer.begin(), footer.end());
+  cut.insert(cut.end(), 20, 0);
+  const Bytes magic = {0x89, 'M', 'C', 'A', 'P', '0', '\r', '\n'};
+  cut.insert(cut.end(), magic.begin(), magic.end());
+  write_bytes(dir / "n.mcap", cut);
+  const auto r = open_mcap(dir / "n.mcap");
+  EXPECT_FALSE(r->summary().indexed);
+  ASSERT_EQ(r->warnings().size(), 1u);
+  EXPECT_NE(r->warnings()[0].find("no summary"), std::string::npos);
+  EXPECT_EQ(r->summary().message_count, 40u);
+  EXPECT_EQ(r->summary().topics.size(), 2u);
+  EXPECT_EQ(read_all(*r), full);
+}
+
+TEST(McapReader, FuzzedFilesOnlyThrowCoreError) {
+  testing::TempDir dir("mcap-fuzz");
+  std::vector<std::string> seeds;
+  for (const Compression c : {Compression::kNone, Compression::kZstd, Compression::kLz4}) {
+    const Bytes b = read_bytes(small_bag(dir.path(), c));
+    seeds.emplace_back(b.begin(), b.end());
+  }
+  core::Rng rng(13);
+  int errors = 0;
+  for (int i = 0; i < 500; ++i) {
+    const std::string m = io::test::mutate(seeds[i % seeds.size()], rng);
+    write_bytes(dir / "f.mcap",
+                std::span(reinterpret_cast<const std::uint8_t*>(m.data()), m.size()));
+    try {
+      const auto r = open_mcap(dir / "f.mcap");
+      std::size_t n = 0;
+      r->read({}, [&](const MessageView& v) {
+        n += v.data.size();
+        return true;
+      });
+    } catch (const core::Error&) {
+      ++errors;
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << "iteration " << i << ": non-core exception: " << e.what();
+    }
+  }
+  EXPECT_GT(errors, 0);  // the mutations do reach the checks
 }
 
 }  // namespace
