@@ -18,3 +18,6 @@ target_compile_definitions(bench_reasoning PRIVATE CPPHTTPLIB_OPENSSL_SUPPORT CP
 find_package(GTest REQUIRED)
 target_include_directories(bench_parsers PRIVATE ${PROJECT_SOURCE_DIR}/tests ${PROJECT_SOURCE_DIR}/tests/support)
 target_link_libraries(bench_parsers PRIVATE GTest::gtest)
+
+# The bag benchmark writes its bags into the tests' TempDir (removed at exit).
+target_include_directories(bench_bag PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)

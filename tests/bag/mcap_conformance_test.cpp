@@ -13,6 +13,7 @@
 #include <deque>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <optional>
 
 #include "ctxmap/bag/compression.hpp"
 #include "ctxmap/bag/crc32.hpp"
@@ -163,6 +164,21 @@ bool has_feature(const json& spec, const std::string& f) {
   return std::find(v.begin(), v.end(), f) != v.end();
 }
 
+// The chunk of the suite's writer (uncompressed, unpadded) and, with "mx", its message indexes.
+void write_chunk(Bytes& out, const Bytes& chunk, const std::map<std::uint16_t, MessageIndex>& index,
+                 const std::optional<Bytes>& index_pad, ChunkIndex& measured) {
+  measured.chunk_start_offset = out.size();
+  append_record(out, Chunk{measured.message_start_time, measured.message_end_time, chunk.size(),
+                           crc32(chunk), "", chunk});
+  measured.chunk_length = out.size() - measured.chunk_start_offset;
+  for (const auto& [ch, mi] : index) {
+    if (!index_pad) break;
+    measured.message_index_offsets[ch] = out.size();
+    append_record(out, mi, *index_pad);
+  }
+  measured.message_index_length = out.size() - measured.chunk_start_offset - measured.chunk_length;
+}
+
 // Lays the JSON's records out as the suite's writer does; every offset, length and CRC the JSON
 // states is compared with what our bytes give.
 Bytes build(const json& spec, const std::string& name) {
@@ -170,7 +186,6 @@ Bytes build(const json& spec, const std::string& name) {
   const bool indexed = has_feature(spec, "mx");
   const Bytes pad = has_feature(spec, "pad") ? kPad : Bytes{};
   std::deque<Bytes> storage;
-  std::vector<Bytes> keep;
   Bytes out(std::begin(kMagic), std::end(kMagic));
   Bytes chunk;
   std::map<std::uint16_t, MessageIndex> index;
@@ -201,19 +216,8 @@ Bytes build(const json& spec, const std::string& name) {
       continue;
     }
     if (type == "DataEnd") {
-      if (!chunk.empty()) {
-        measured.chunk_start_offset = out.size();
-        append_record(out, Chunk{measured.message_start_time, measured.message_end_time,
-                                 chunk.size(), crc32(chunk), "", chunk});
-        measured.chunk_length = out.size() - measured.chunk_start_offset;
-        for (const auto& [ch, mi] : index) {
-          if (!indexed) break;
-          measured.message_index_offsets[ch] = out.size();
-          append_record(out, mi, pad);
-        }
-        measured.message_index_length =
-            out.size() - measured.chunk_start_offset - measured.chunk_length;
-      }
+      if (!chunk.empty())
+        write_chunk(out, chunk, index, indexed ? pad : std::optional<Bytes>(), measured);
       EXPECT_EQ(std::get<DataEnd>(rec).data_section_crc, crc32(out)) << name << ": data CRC";
       append_record(out, rec);
       in_data = false;
