@@ -46,6 +46,18 @@ TEST(McapRecords, Crc32OfTheCheckString) {
   split.update({p + 3, 6});
   EXPECT_EQ(split.value(), 0xCBF43926u);
   EXPECT_EQ(crc32({}), 0u);
+  Crc32 joined;  // append(): the CRC of a piece stands in for its bytes
+  joined.update({p, 4});
+  joined.append(crc32({p + 4, 5}), 5);
+  EXPECT_EQ(joined.value(), 0xCBF43926u);
+  const std::vector<std::uint8_t> big(100000, 0x5A);
+  Crc32 a;
+  a.update({p, 9});
+  a.update(big);
+  Crc32 b;
+  b.update({p, 9});
+  b.append(crc32(big), big.size());
+  EXPECT_EQ(a.value(), b.value());
 }
 
 TEST(McapRecords, EveryRecordTypeRoundTrips) {

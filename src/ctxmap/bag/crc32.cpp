@@ -27,7 +27,43 @@ const Tables& tables() {
   return t;
 }
 
+// CRC concatenation in GF(2) (the method of zlib's crc32_combine): the CRC register advanced
+// over `length` zero bytes by repeated squaring of the one-zero-bit operator.
+std::uint32_t gf2_times(const std::uint32_t* mat, std::uint32_t vec) {
+  std::uint32_t sum = 0;
+  for (; vec != 0; vec >>= 1, ++mat)
+    if (vec & 1u) sum ^= *mat;
+  return sum;
+}
+void gf2_square(std::uint32_t* square, const std::uint32_t* mat) {
+  for (int n = 0; n < 32; ++n) square[n] = gf2_times(mat, mat[n]);
+}
+std::uint32_t combine(std::uint32_t crc1, std::uint32_t crc2, std::uint64_t len2) {
+  if (len2 == 0) return crc1;
+  std::uint32_t even[32];
+  std::uint32_t odd[32];
+  odd[0] = 0xEDB88320u;
+  for (int n = 1; n < 32; ++n) odd[n] = 1u << (n - 1);
+  gf2_square(even, odd);  // two zero bits
+  gf2_square(odd, even);  // four zero bits
+  for (;;) {
+    gf2_square(even, odd);
+    if (len2 & 1u) crc1 = gf2_times(even, crc1);
+    len2 >>= 1;
+    if (len2 == 0) break;
+    gf2_square(odd, even);
+    if (len2 & 1u) crc1 = gf2_times(odd, crc1);
+    len2 >>= 1;
+    if (len2 == 0) break;
+  }
+  return crc1 ^ crc2;
+}
+
 }  // namespace
+
+void Crc32::append(std::uint32_t crc_of_next, std::uint64_t length) {
+  state_ = ~combine(~state_, crc_of_next, length);
+}
 
 void Crc32::update(std::span<const std::uint8_t> data) {
   const Tables& t = tables();

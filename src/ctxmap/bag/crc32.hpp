@@ -9,6 +9,9 @@ namespace ctxmap::bag {
 class Crc32 {
  public:
   void update(std::span<const std::uint8_t> data);
+  // Continues as if update() had been called on `length` bytes whose CRC is `crc_of_next`:
+  // a reader that has checked a chunk's CRC need not run the data-section CRC over it again.
+  void append(std::uint32_t crc_of_next, std::uint64_t length);
   std::uint32_t value() const { return ~state_; }
 
  private:

@@ -177,7 +177,18 @@ class McapReader final : public BagReader {
   void count_from_message_indexes();
   void count_by_loading_chunks();
   void load_chunk(const ChunkIndex& ci, LoadedChunk& out, const Filter& wanted, DataCrc* crc);
-  void decode_chunk(std::uint64_t offset, std::span<const std::uint8_t> content, LoadedChunk& out);
+  // records_crc, when given, receives the CRC of uncompressed records computed for the check.
+  void decode_chunk(std::uint64_t offset, std::span<const std::uint8_t> content, LoadedChunk& out,
+                    std::optional<std::uint32_t>* records_crc = nullptr);
+  static void crc_chunk(Crc32& crc, const LoadedChunk& c, std::span<const std::uint8_t> raw,
+                        const std::optional<std::uint32_t>& records_crc) {
+    if (!records_crc) return crc.update(raw);
+    // Uncompressed: the records' CRC was just computed for their own check, reuse it.
+    const auto start = static_cast<std::size_t>(c.records.data() - raw.data());
+    crc.update(raw.first(start));
+    crc.append(*records_crc, c.records.size());
+    crc.update(raw.subspan(start + c.records.size()));
+  }
   void collect_entries(std::uint64_t offset, LoadedChunk& out, const Filter& wanted);
   void read_indexed(const Filter& wanted, const std::function<bool(const MessageView&)>& visit);
   void crc_range(DataCrc& crc, std::uint64_t end);
@@ -412,14 +423,16 @@ void McapReader::load_chunk(const ChunkIndex& ci, LoadedChunk& out, const Filter
       load_u64(&out.raw[1]) != ci.chunk_length - kRecordPrefix)
     fail(off, "ChunkIndex points at a " + op_name(out.raw[0]) +
                   " record, not a Chunk of its chunk_length");
+  std::optional<std::uint32_t> records_crc;
+  decode_chunk(off, std::span<const std::uint8_t>(out.raw).subspan(kRecordPrefix), out,
+               &records_crc);
   if (crc && crc->live && off >= crc->pos) {
     crc_range(*crc, off);
-    crc->crc.update(out.raw);
+    crc_chunk(crc->crc, out, out.raw, records_crc);
     crc->pos = off + ci.chunk_length;
   } else if (crc) {
     crc->live = false;  // chunks out of file order: the data CRC cannot be followed
   }
-  decode_chunk(off, std::span<const std::uint8_t>(out.raw).subspan(kRecordPrefix), out);
   collect_entries(off, out, wanted);
   if (!std::is_sorted(out.entries.begin(), out.entries.end(),
                       [](const Entry& a, const Entry& b) { return a.log_time < b.log_time; }))
@@ -428,7 +441,7 @@ void McapReader::load_chunk(const ChunkIndex& ci, LoadedChunk& out, const Filter
 }
 
 void McapReader::decode_chunk(std::uint64_t off, std::span<const std::uint8_t> content,
-                              LoadedChunk& out) {
+                              LoadedChunk& out, std::optional<std::uint32_t>* records_crc) {
   const Chunk c = at(off, [&] { return parse_chunk(content); });
   out.decompressed.clear();
   if (c.compression.empty()) {
@@ -445,6 +458,7 @@ void McapReader::decode_chunk(std::uint64_t off, std::span<const std::uint8_t> c
   }
   if (c.uncompressed_crc != 0) {
     const std::uint32_t crc = crc32(out.records);
+    if (records_crc && c.compression.empty()) *records_crc = crc;
     if (crc != c.uncompressed_crc)
       fail(off, "Chunk: uncompressed_crc mismatch (stored " + std::to_string(c.uncompressed_crc) +
                     ", computed " + std::to_string(crc) + ")");
@@ -634,8 +648,9 @@ bool McapReader::scan_record(std::uint8_t op, std::uint64_t pos, std::uint64_t l
     case Op::kChunk: {
       LoadedChunk c;
       file_.read(content_at, length, c.raw);
-      crc.update(c.raw);
-      decode_chunk(pos, c.raw, c);
+      std::optional<std::uint32_t> records_crc;
+      decode_chunk(pos, c.raw, c, &records_crc);
+      crc_chunk(crc, c, c.raw, records_crc);
       collect_entries(pos, c, Filter{});  // file order: no sort without an index
       for (const Entry& e : c.entries)
         if (!take(e, c.records)) return false;
