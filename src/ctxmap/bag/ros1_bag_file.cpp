@@ -6,6 +6,7 @@
 #include <rosbag/view.h>
 
 #include <algorithm>
+#include <fstream>
 #include <unordered_map>
 
 #include "ctxmap/core/error.hpp"
@@ -41,6 +42,7 @@ std::string header_field(const rosbag::ConnectionInfo& connection, const std::st
 [[noreturn]] void rethrow_as_error(const std::string& path, const std::exception& e) {
   std::string what = e.what();
   std::replace(what.begin(), what.end(), '\n', ' ');
+  if (what.rfind("Error reading from file", 0) == 0) what += " (the file ends early: truncated?)";
   throw core::Error("ROS 1 bag: " + what, core::ErrorLocation{path, 0, ""});
 }
 
@@ -79,7 +81,24 @@ void Ros1BagFile::Impl::add_connection(const rosbag::ConnectionInfo& connection)
   if (header_field(connection, "latching") == "1") topic.latching = true;
 }
 
+// librosbag also reads the 1.x formats, trusting their length fields; only 2.0 is accepted here.
+void check_version_line(const std::string& path) {
+  static const std::string kMagic = "#ROSBAG V2.0\n";
+  std::ifstream in(path, std::ios::binary);
+  std::string line(kMagic.size(), '\0');
+  in.read(line.data(), static_cast<std::streamsize>(line.size()));
+  if (!in) throw core::Error("not a ROS 1 bag (too short for its version line)", {path, 0, ""});
+  if (line != kMagic) {
+    line = line.substr(0, line.find('\n'));
+    for (char& c : line)
+      if (c < 0x20 || c > 0x7e) c = '?';
+    throw core::Error("not a ROS 1 bag of format 2.0 (starts with \"" + line + "\")",
+                      {path, 0, ""});
+  }
+}
+
 void Ros1BagFile::Impl::open() {
+  check_version_line(path);
   try {
     bag.open(path, rosbag::bagmode::Read);
   } catch (const rosbag::BagUnindexedException&) {
