@@ -14,7 +14,9 @@
 #include "ctxmap/bag/ros1_messages.hpp"
 #include "ctxmap/bag/transform_tree.hpp"
 #include "ctxmap/core/error.hpp"
+#include "ctxmap/core/rng.hpp"
 #include "ctxmap/io/recording.hpp"
+#include "io/mutation.hpp"
 #include "run_command.hpp"
 #include "small_scene.hpp"
 #include "temp_dir.hpp"
@@ -52,7 +54,10 @@ class Ros1Bag : public ::testing::Test {
                                  (*dir_ / "rec").string() + " 2>&1");
     ASSERT_EQ(sim.code, 0) << sim.out;
     write("plain.bag", "");
-    write("raw_lz4.bag", "--images raw --compression lz4");
+    // Raw images need a decoder on the writer's side (python3-opencv); without it the bag holds
+    // compressed images and the raw-image test skips.
+    raw_images_ = run_command(std::string(kPython) + " -c 'import cv2, numpy' 2>&1").code == 0;
+    write("raw_lz4.bag", raw_images_ ? "--images raw --compression lz4" : "--compression lz4");
     write("bz2.bag", "--compression bz2");
     available_ = true;
   }
@@ -96,6 +101,7 @@ class Ros1Bag : public ::testing::Test {
 
   static inline testing::TempDir* dir_ = nullptr;
   static inline bool available_ = false;
+  static inline bool raw_images_ = false;
 };
 
 double yaw_of(const Quaternion& q) {
@@ -235,7 +241,7 @@ TEST_F(Ros1Bag, CompressedImagesKeepTheirBytesAndCameraInfoTheCalibration) {
 }
 
 TEST_F(Ros1Bag, RawImagesArePixelEqualToTheRecording) {
-  if (run_command(std::string(kPython) + " -c 'import cv2, numpy' 2>&1").code != 0)
+  if (!raw_images_)
     GTEST_SKIP() << kPython << " has no cv2 (apt install python3-opencv), needed for raw images";
   const io::Recording rec = recording();
   const auto bag = open_ros1_bag(path("raw_lz4.bag"));
@@ -304,6 +310,36 @@ TEST_F(Ros1Bag, TruncatedOrForeignFilesAreOneLineErrors) {
   expect_one_line_error(path("text.bag"));
   expect_one_line_error(path("missing.bag"));
   expect_one_line_error(dir_->path());
+}
+
+// Bounded fuzz of the whole reader (librosbag, then ros1::decode of every message): mutated bags
+// give core::Error or read, never a crash or another exception.
+TEST_F(Ros1Bag, MutatedBagsGiveErrorsNotCrashes) {
+  const std::string bytes = read_file(path("plain.bag"));
+  core::Rng rng(13, 2);
+  int errors = 0;
+  for (int i = 0; i < 100; ++i) {
+    const std::string mutated = io::test::mutate(bytes, rng);
+    std::ofstream(path("mutated.bag"), std::ios::binary)
+        .write(mutated.data(), static_cast<std::streamsize>(mutated.size()));
+    try {
+      const auto bag = open_ros1_bag(path("mutated.bag"));
+      bag->read({}, [&](const MessageView& m) {
+        const std::string& type = bag->summary().topics[m.topic].type;
+        if (type == "sensor_msgs/LaserScan") decode<LaserScan>(m.data);
+        if (type == "nav_msgs/Odometry") decode<Odometry>(m.data);
+        if (type == "tf2_msgs/TFMessage") decode<TfMessage>(m.data);
+        if (type == "sensor_msgs/CameraInfo") decode<CameraInfo>(m.data);
+        if (type == "sensor_msgs/CompressedImage") decode<CompressedImage>(m.data);
+        if (type == "std_msgs/String") decode<StringMessage>(m.data);
+        return true;
+      });
+    } catch (const core::Error& e) {
+      EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << e.what();
+      ++errors;
+    }
+  }
+  EXPECT_GT(errors, 50);  // most mutations (truncations above all) are damage the reader sees
 }
 
 TEST_F(Ros1Bag, UnindexedBagSaysRosbagReindexFixesIt) {
