@@ -174,6 +174,42 @@ TEST(Camera, UndistortInvertsDistort) {
   EXPECT_EQ(p.undistort(Vec2(0.3, -0.2)), Vec2(0.3, -0.2));
 }
 
+TEST(Camera, RationalDistortionByHand) {
+  CameraModel c = simple_camera();
+  c.distortion = {.k1 = -0.2, .k2 = 0.04, .k3 = 0.008, .k4 = 0.1, .k5 = -0.02, .k6 = 0.004};
+  EXPECT_TRUE(c.distortion.is_rational());
+  // x = 0.2, y = 0.1: r2 = 0.05, r4 = 0.0025, r6 = 0.000125.
+  // numerator = 1 - 0.2 * 0.05 + 0.04 * 0.0025 + 0.008 * 0.000125 = 0.990101.
+  // denominator = 1 + 0.1 * 0.05 - 0.02 * 0.0025 + 0.004 * 0.000125 = 1.0049505.
+  const double radial = 0.990101 / 1.0049505;
+  const Vec2 xd = c.distort(Vec2(0.2, 0.1));
+  EXPECT_NEAR(xd.x(), 0.2 * radial, 1e-15);
+  EXPECT_NEAR(xd.y(), 0.1 * radial, 1e-15);
+  // u = fx * xd + cx.
+  const auto px = c.project(Vec3(0.4, 0.2, 2.0));
+  ASSERT_TRUE(px);
+  EXPECT_NEAR(px->x(), 500.0 * 0.2 * radial + 320.0, 1e-12);
+  EXPECT_NEAR(px->y(), 400.0 * 0.1 * radial + 240.0, 1e-12);
+}
+
+TEST(Camera, RationalUndistortInvertsDistort) {
+  CameraModel c = barrel_camera();
+  c.distortion = {.k1 = -0.3, .k2 = 0.08, .p1 = 0.002, .p2 = -0.001, .k3 = -0.01,
+                  .k4 = 0.1, .k5 = -0.02, .k6 = 0.004};
+  for (double x = -0.8; x <= 0.8; x += 0.1) {
+    for (double y = -0.6; y <= 0.6; y += 0.1) {
+      const Vec2 xn(x, y);
+      const Vec2 back = c.undistort(c.distort(xn));
+      EXPECT_NEAR((back - xn).norm(), 0.0, 1e-10) << x << "," << y;
+    }
+  }
+  expect_pixel_round_trip(c, 1e-6);
+  // The denominator matters: the same lens without k4..k6 maps the point elsewhere.
+  CameraModel plumb = c;
+  plumb.distortion.k4 = plumb.distortion.k5 = plumb.distortion.k6 = 0.0;
+  EXPECT_GT((plumb.distort(Vec2(0.5, 0.3)) - c.distort(Vec2(0.5, 0.3))).norm(), 1e-3);
+}
+
 TEST(Camera, ContainsUsesPixelCentreConvention) {
   // Pixel (u, v) covers [u - 0.5, u + 0.5) x [v - 0.5, v + 0.5): a 4x3 image spans
   // [-0.5, 3.5) x [-0.5, 2.5).

@@ -110,8 +110,15 @@ TEST_F(RecordingErrors, UnknownKeyInRecordingYaml) {
 }
 
 TEST_F(RecordingErrors, WrongFormatVersion) {
-  edit("recording.yaml", "format_version: 1", "format_version: 2");
-  expect_open_error("recording.yaml", 3, "format_version", "unsupported format_version 2");
+  edit("recording.yaml", "format_version: 1", "format_version: 3");
+  expect_open_error("recording.yaml", 3, "format_version", "unsupported format_version 3");
+}
+
+TEST_F(RecordingErrors, RationalKeyInAVersion1File) {
+  // k4..k6 arrived with format_version 2; a version 1 file with one is refused, even with k4: 0.
+  edit("recording.yaml", "k3: 0.0001}", "k3: 0.0001, k4: 0}");
+  expect_open_error("recording.yaml", line_of("recording.yaml", "k4"),
+                    "calibration.camera.distortion.k4", "needs format_version 2");
 }
 
 TEST_F(RecordingErrors, NotARecording) {

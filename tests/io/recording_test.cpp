@@ -251,5 +251,42 @@ TEST(Recording, WriterRejectsInvalidInfo) {
   EXPECT_FALSE(fs::exists(tmp / "r"));
 }
 
+// format_version follows the content: 2 only for a rational_polynomial lens (k4..k6), so
+// recordings without one stay byte-identical to version 1.
+TEST(RecordingVersion, RationalLensIsWrittenAsVersion2AndReadsBack) {
+  TempDir tmp;
+  RecordingInfo info = test::make_info();
+  info.calibration.camera.distortion.k4 = 0.1;
+  info.calibration.camera.distortion.k5 = -0.02;
+  info.calibration.camera.distortion.k6 = 0.004;
+  test::write_recording(tmp / "rec", info, /*with_gt=*/false);
+  const std::string yaml = test::slurp(tmp / "rec" / "recording.yaml");
+  EXPECT_NE(yaml.find("format_version: 2\n"), std::string::npos) << yaml;
+  EXPECT_NE(yaml.find(", k4: 0.1, k5: -0.02, k6: 0.004}"), std::string::npos) << yaml;
+  const Recording r = Recording::open(tmp / "rec");
+  EXPECT_EQ(r.info().format_version, 2);
+  EXPECT_EQ(r.calibration().camera.distortion, info.calibration.camera.distortion);
+}
+
+TEST(RecordingVersion, PlumbBobLensStaysVersion1AndVersion2FilesRead) {
+  TempDir tmp;
+  RecordingInfo info = test::make_info();
+  info.format_version = 2;  // asked for, but nothing in the recording needs it
+  test::write_recording(tmp / "rec", info, /*with_gt=*/false);
+  const auto yaml_path = tmp / "rec" / "recording.yaml";
+  std::string yaml = test::slurp(yaml_path);
+  EXPECT_NE(yaml.find("format_version: 1\n"), std::string::npos) << yaml;
+  EXPECT_EQ(yaml.find("k4"), std::string::npos) << yaml;
+  EXPECT_EQ(Recording::open(tmp / "rec").info().format_version, 1);
+  // A version 2 file may spell out zero k4..k6, or leave them out.
+  yaml.replace(yaml.find("format_version: 1"), 17, "format_version: 2");
+  test::spit(yaml_path, yaml);
+  EXPECT_EQ(Recording::open(tmp / "rec").info().format_version, 2);
+  yaml.replace(yaml.find("k3: 0.0001}"), 11, "k3: 0.0001, k5: 0}");
+  test::spit(yaml_path, yaml);
+  const Recording r = Recording::open(tmp / "rec");
+  EXPECT_EQ(r.calibration().camera.distortion, info.calibration.camera.distortion);
+}
+
 }  // namespace
 }  // namespace ctxmap::io

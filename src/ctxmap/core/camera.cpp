@@ -18,7 +18,9 @@ Vec2 CameraModel::distort(const Vec2& xn) const {
   const Distortion& d = distortion;
   const double x = xn.x(), y = xn.y();
   const double r2 = x * x + y * y;
-  const double radial = 1.0 + r2 * (d.k1 + r2 * (d.k2 + r2 * d.k3));
+  double radial = 1.0 + r2 * (d.k1 + r2 * (d.k2 + r2 * d.k3));
+  // Only a rational lens divides, so plumb_bob results stay bit-identical to before.
+  if (d.is_rational()) radial /= 1.0 + r2 * (d.k4 + r2 * (d.k5 + r2 * d.k6));
   return {x * radial + 2.0 * d.p1 * x * y + d.p2 * (r2 + 2.0 * x * x),
           y * radial + d.p1 * (r2 + 2.0 * y * y) + 2.0 * d.p2 * x * y};
 }

@@ -1,5 +1,6 @@
 #pragma once
-// Pinhole camera with radial-tangential (Brown-Conrady, OpenCV "plumb_bob") distortion.
+// Pinhole camera with radial-tangential (Brown-Conrady, OpenCV "plumb_bob") distortion, optionally
+// with the rational radial denominator (OpenCV / ROS "rational_polynomial").
 // Points are in the optical frame: z forward, x right, y down. Pixel (u, v) = (column, row) with
 // integer coordinates at pixel centres, as OpenCV; pixel (i, j) covers [i - 0.5, i + 0.5) x
 // [j - 0.5, j + 0.5), so the pixel holding (u, v) is (floor(u + 0.5), floor(v + 0.5)).
@@ -10,9 +11,16 @@
 
 namespace ctxmap::core {
 
+// OpenCV / ROS lens distortion: plumb_bob (k1, k2, p1, p2, k3) and, with any of k4..k6 nonzero,
+// rational_polynomial, whose radial factor is
+// (1 + k1 r^2 + k2 r^4 + k3 r^6) / (1 + k4 r^2 + k5 r^4 + k6 r^6).
 struct Distortion {
   double k1 = 0.0, k2 = 0.0, p1 = 0.0, p2 = 0.0, k3 = 0.0;
-  bool is_zero() const { return k1 == 0 && k2 == 0 && p1 == 0 && p2 == 0 && k3 == 0; }
+  double k4 = 0.0, k5 = 0.0, k6 = 0.0;
+  bool is_rational() const { return k4 != 0 || k5 != 0 || k6 != 0; }
+  bool is_zero() const {
+    return k1 == 0 && k2 == 0 && p1 == 0 && p2 == 0 && k3 == 0 && !is_rational();
+  }
   bool operator==(const Distortion&) const = default;
 };
 

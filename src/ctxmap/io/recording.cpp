@@ -370,9 +370,11 @@ RecordingWriter::RecordingWriter(fs::path target, RecordingInfo info, bool with_
   m.info = std::move(info);
   m.with_gt = with_ground_truth;
   m.overwrite = overwrite;
-  if (m.info.format_version != kRecordingFormatVersion)
-    m.fail(fmt::format("this ctxmap writes format_version {}, not {}", kRecordingFormatVersion,
-                       m.info.format_version));
+  if (m.info.format_version < kRecordingFormatVersion ||
+      m.info.format_version > kRecordingFormatVersionMax)
+    m.fail(fmt::format("this ctxmap writes format_version {} to {}, not {}",
+                       kRecordingFormatVersion, kRecordingFormatVersionMax, m.info.format_version));
+  m.info.format_version = required_format_version(m.info.calibration);
   validate_recording_info(m.info, [&](const std::string& field, const std::string& message) {
     throw core::Error("invalid recording info: " + message, {m.target.string(), 0, field});
   });

@@ -1,6 +1,6 @@
 #pragma once
 // The ctxmap recording: a directory any robot's data can be converted into and every stage reads.
-// Format: docs/recording-format.md (format_version 1).
+// Format: docs/recording-format.md (format_version 1, and 2 for rational_polynomial lenses).
 //
 //   recording.yaml       format version, sensors, calibration, rates, conventions
 //   frames.csv           index,stamp_ns,odom_x,odom_y,odom_theta,image,scan_<laser>...
@@ -24,7 +24,15 @@
 
 namespace ctxmap::io {
 
+// The oldest format_version, and the default: version 2 adds the rational_polynomial distortion
+// keys k4, k5, k6 and is otherwise the same. Readers accept both.
 inline constexpr int kRecordingFormatVersion = 1;
+inline constexpr int kRecordingFormatVersionMax = 2;
+// The version a recording is written as: the lowest that holds its calibration, so a recording
+// without k4..k6 stays byte-identical to what older ctxmap versions wrote.
+inline int required_format_version(const core::Calibration& calibration) {
+  return calibration.camera.distortion.is_rational() ? 2 : kRecordingFormatVersion;
+}
 
 struct RecordingInfo {
   int format_version = kRecordingFormatVersion;

@@ -62,7 +62,7 @@ void visit_fields(V& v, YStorage& c) {
 }
 
 struct YDistortion {
-  double k1 = 0, k2 = 0, p1 = 0, p2 = 0, k3 = 0;
+  double k1 = 0, k2 = 0, p1 = 0, p2 = 0, k3 = 0, k4 = 0, k5 = 0, k6 = 0;
 };
 template <class V>
 void visit_fields(V& v, YDistortion& c) {
@@ -71,6 +71,9 @@ void visit_fields(V& v, YDistortion& c) {
   v.field("p1", c.p1, "tangential");
   v.field("p2", c.p2, "tangential");
   v.field("k3", c.k3, "radial");
+  v.field("k4", c.k4, "rational denominator (format_version 2)");
+  v.field("k5", c.k5, "rational denominator (format_version 2)");
+  v.field("k6", c.k6, "rational denominator (format_version 2)");
 }
 
 struct YCamera {
@@ -89,7 +92,7 @@ void visit_fields(V& v, YCamera& c) {
   v.required("fy", c.fy, "[px]");
   v.required("cx", c.cx, "[px], pixel centres at integer coordinates");
   v.required("cy", c.cy, "[px]");
-  v.section("distortion", c.distortion, "plumb_bob coefficients");
+  v.section("distortion", c.distortion, "plumb_bob or rational_polynomial coefficients");
   v.required("base_to_camera", c.base_to_camera, "camera body frame in base_link");
 }
 
@@ -200,6 +203,25 @@ int mark_line(const YAML::Node& node) {
 
 // Best effort: the line of the deepest node of the path that exists (yaml-cpp nodes are only
 // copy-constructed here, never assigned, since assigning a missing-key node throws).
+// k4..k6 arrived with format_version 2: in a version 1 file they are errors, even when zero, so a
+// converter that writes them without the version bump is told so instead of being half-read.
+// Called after the schema check, so the sections are maps where present.
+void refuse_rational_keys(const YAML::Node& root, const std::string& file) {
+  // const nodes throughout: a missing key then reads as absent instead of throwing.
+  const YAML::Node calibration = root["calibration"];
+  if (!calibration.IsMap()) return;
+  const YAML::Node camera = calibration["camera"];
+  if (!camera.IsMap()) return;
+  const YAML::Node distortion = camera["distortion"];
+  if (!distortion.IsMap()) return;
+  for (const char* key : {"k4", "k5", "k6"})
+    if (const YAML::Node node = distortion[key])
+      core::YamlReader::fail(node, file, std::string("calibration.camera.distortion.") + key,
+                             std::string(key) +
+                                 " (rational_polynomial) needs format_version 2; this file is "
+                                 "format_version 1");
+}
+
 int line_of(const YAML::Node& root, const std::string& path) {
   std::vector<YAML::Node> chain{root};
   int line = mark_line(root);
@@ -310,8 +332,9 @@ void check_magnitudes(const core::Calibration& cal, const FieldFailure& fail) {
   bounded(c + ".cx", cam.cx);
   bounded(c + ".cy", cam.cy);
   const auto& d = cam.distortion;
-  for (const auto& [key, v] : {std::pair{"k1", d.k1}, std::pair{"k2", d.k2}, std::pair{"p1", d.p1},
-                               std::pair{"p2", d.p2}, std::pair{"k3", d.k3}})
+  for (const auto& [key, v] :
+       {std::pair{"k1", d.k1}, std::pair{"k2", d.k2}, std::pair{"p1", d.p1}, std::pair{"p2", d.p2},
+        std::pair{"k3", d.k3}, std::pair{"k4", d.k4}, std::pair{"k5", d.k5}, std::pair{"k6", d.k6}})
     bounded(c + ".distortion." + key, v);
   pose(c + ".base_to_camera", cal.base_to_camera);
   for (std::size_t i = 0; i < cal.lasers.size(); ++i) {
@@ -412,14 +435,15 @@ RecordingInfo read_recording_yaml(const std::filesystem::path& path) {
     if (!version) core::YamlReader::fail(root, file, "format_version", "required field is missing");
     int v = 0;
     core::YamlReader::parse(version, v, file, "format_version");
-    if (v != kRecordingFormatVersion)
+    if (v < kRecordingFormatVersion || v > kRecordingFormatVersionMax)
       core::YamlReader::fail(version, file, "format_version",
                              fmt::format("unsupported format_version {}: this ctxmap reads "
-                                         "format_version {} (see docs/recording-format.md)",
-                                         v, kRecordingFormatVersion));
+                                         "format_version {} to {} (see docs/recording-format.md)",
+                                         v, kRecordingFormatVersion, kRecordingFormatVersionMax));
 
     YRecording y;
     core::read_yaml(root, y, file);
+    if (v < 2) refuse_rational_keys(root, file);
     RecordingInfo info;
     info.format_version = y.format_version;
     info.name = y.name;
@@ -439,8 +463,8 @@ RecordingInfo read_recording_yaml(const std::filesystem::path& path) {
     cal.camera.fy = yc.fy;
     cal.camera.cx = yc.cx;
     cal.camera.cy = yc.cy;
-    cal.camera.distortion = {yc.distortion.k1, yc.distortion.k2, yc.distortion.p1, yc.distortion.p2,
-                             yc.distortion.k3};
+    const YDistortion& yd = yc.distortion;
+    cal.camera.distortion = {yd.k1, yd.k2, yd.p1, yd.p2, yd.k3, yd.k4, yd.k5, yd.k6};
     cal.base_to_camera = yc.base_to_camera;
     for (const auto& yl : y.calibration.lasers) {
       core::LaserSpec l;
@@ -471,7 +495,9 @@ std::string write_recording_yaml(const RecordingInfo& info) {
   auto line = [&](const std::string& s) { out += s + "\n"; };
   line("# ctxmap recording; format described in docs/recording-format.md");
   line(fmt::format("format: {}", kRecordingFormatName));
-  line(fmt::format("format_version: {}", info.format_version));
+  // The version follows the content (docs/recording-format.md, Versioning), whatever info says.
+  const int version = required_format_version(cal);
+  line(fmt::format("format_version: {}", version));
   line("name: " + ystr(info.name));
   line("frames:");
   line("  base: " + ystr(info.base_frame));
@@ -496,8 +522,11 @@ std::string write_recording_yaml(const RecordingInfo& info) {
   line("    fy: " + ynum(cam.fy));
   line("    cx: " + ynum(cam.cx));
   line("    cy: " + ynum(cam.cy));
-  line(fmt::format("    distortion: {{k1: {}, k2: {}, p1: {}, p2: {}, k3: {}}}", ynum(d.k1),
-                   ynum(d.k2), ynum(d.p1), ynum(d.p2), ynum(d.k3)));
+  const std::string rational =
+      version < 2 ? ""
+                  : fmt::format(", k4: {}, k5: {}, k6: {}", ynum(d.k4), ynum(d.k5), ynum(d.k6));
+  line(fmt::format("    distortion: {{k1: {}, k2: {}, p1: {}, p2: {}, k3: {}{}}}", ynum(d.k1),
+                   ynum(d.k2), ynum(d.p1), ynum(d.p2), ynum(d.k3), rational));
   line("    base_to_camera: " + yxyzrpy(cal.base_to_camera));
   if (cal.lasers.empty())
     line("  lasers: []");
