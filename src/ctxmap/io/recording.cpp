@@ -9,6 +9,7 @@
 #include <mutex>
 #include <opencv2/imgcodecs.hpp>
 #include <set>
+#include <sstream>
 
 #include "ctxmap/core/error.hpp"
 #include "ctxmap/io/atomic_write.hpp"
@@ -210,6 +211,19 @@ FrameContents check_frame_data(const RecordingInfo& info, bool with_gt, int inde
         frame.scans[k].size() != static_cast<std::size_t>(cal.lasers[k].beam_count()))
       bad(fmt::format("scan of laser '{}' has {} beams, expected {}", cal.lasers[k].name,
                       frame.scans[k].size(), cal.lasers[k].beam_count()));
+  if (!frame.encoded_image.empty()) {
+    if (!frame.image.empty()) bad("give an image or an encoded image, not both");
+    std::istringstream in(frame.encoded_image);
+    ImageHeader h;
+    try {
+      h = read_image_header(in, "encoded image");
+    } catch (const core::Error& e) {
+      bad(e.message());
+    }
+    if (h.width != cal.camera.width || h.height != cal.camera.height)
+      bad(fmt::format("encoded image is {}x{}, the camera is {}x{}", h.width, h.height,
+                      cal.camera.width, cal.camera.height));
+  }
   if (!frame.image.empty()) {
     if (frame.image.type() != CV_8UC3) bad("image must be BGR 8UC3");
     if (frame.image.cols != cal.camera.width || frame.image.rows != cal.camera.height)
@@ -218,9 +232,12 @@ FrameContents check_frame_data(const RecordingInfo& info, bool with_gt, int inde
   }
   const bool has_mask = with_gt && !frame.gt_mask.empty();
   if (has_mask) {
-    if (frame.image.empty()) bad("a ground-truth mask needs an image in the same frame");
+    if (frame.image.empty() && frame.encoded_image.empty())
+      bad("a ground-truth mask needs an image in the same frame");
     if (frame.gt_mask.type() != CV_16UC1) bad("ground-truth mask must be 16UC1");
-    if (frame.gt_mask.size() != frame.image.size())
+    if (frame.image.empty() ? (frame.gt_mask.cols != cal.camera.width ||
+                               frame.gt_mask.rows != cal.camera.height)
+                            : frame.gt_mask.size() != frame.image.size())
       bad("ground-truth mask and image differ in size");
   }
   std::vector<bool> has_beams(nl, false);
@@ -432,6 +449,11 @@ void RecordingWriter::write_frame(int index, const FrameData& frame) {
     row.record.index = index;
     row.record.stamp_ns = frame.stamp_ns;
     row.record.odom = frame.odom;
+    if (!frame.encoded_image.empty()) {
+      const bool png = frame.encoded_image.rfind("\x89PNG", 0) == 0;
+      row.record.image = layout::image_path(index, png ? "png" : "jpg");
+      write_file(s / row.record.image, frame.encoded_image);
+    }
     if (!frame.image.empty()) {
       row.record.image = layout::image_path(index, m.info.image_format);
       std::vector<int> params;

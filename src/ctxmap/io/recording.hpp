@@ -101,6 +101,9 @@ struct FrameData {
   std::int64_t stamp_ns = 0;
   core::Pose2 odom;
   cv::Mat image;                          // BGR 8UC3
+  // Instead of image: a JPEG or PNG file's bytes (a bag's CompressedImage), stored as they are
+  // under images/NNNNNN.<jpg|png> by their content; their header must give the camera's size.
+  std::string encoded_image;
   std::vector<std::vector<float>> scans;  // one per laser, may be empty
   // Ground truth, written when the writer was created with ground truth enabled.
   std::optional<core::Pose2> gt_pose;
