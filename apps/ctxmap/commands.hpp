@@ -14,5 +14,7 @@ void register_trajectory_eval(CLI::App& app);
 void register_perception(CLI::App& app);
 void register_reason(CLI::App& app);
 void register_run(CLI::App& app);
+void register_bag(CLI::App& app);     // bag info
+void register_import(CLI::App& app);  // import --bag
 
 }  // namespace ctxmap::app

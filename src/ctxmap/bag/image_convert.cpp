@@ -4,7 +4,6 @@
 
 #include <bit>
 #include <cctype>
-
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
@@ -24,17 +23,28 @@ struct Layout {
 // ROS's Bayer names give the top-left 2x2 block; OpenCV's name the block one pixel to the
 // lower right, hence the crossed names (as cv_bridge maps them).
 bool layout_of(const std::string& encoding, Layout& l) {
-  if (encoding == "bgr8") l = {CV_8UC3, 3, -1};
-  else if (encoding == "rgb8") l = {CV_8UC3, 3, cv::COLOR_RGB2BGR};
-  else if (encoding == "bgra8") l = {CV_8UC4, 4, cv::COLOR_BGRA2BGR};
-  else if (encoding == "rgba8") l = {CV_8UC4, 4, cv::COLOR_RGBA2BGR};
-  else if (encoding == "mono8" || encoding == "8UC1") l = {CV_8UC1, 1, cv::COLOR_GRAY2BGR};
-  else if (encoding == "mono16" || encoding == "16UC1") l = {CV_16UC1, 2, cv::COLOR_GRAY2BGR};
-  else if (encoding == "bayer_rggb8") l = {CV_8UC1, 1, cv::COLOR_BayerBG2BGR};
-  else if (encoding == "bayer_bggr8") l = {CV_8UC1, 1, cv::COLOR_BayerRG2BGR};
-  else if (encoding == "bayer_gbrg8") l = {CV_8UC1, 1, cv::COLOR_BayerGR2BGR};
-  else if (encoding == "bayer_grbg8") l = {CV_8UC1, 1, cv::COLOR_BayerGB2BGR};
-  else return false;
+  if (encoding == "bgr8")
+    l = {CV_8UC3, 3, -1};
+  else if (encoding == "rgb8")
+    l = {CV_8UC3, 3, cv::COLOR_RGB2BGR};
+  else if (encoding == "bgra8")
+    l = {CV_8UC4, 4, cv::COLOR_BGRA2BGR};
+  else if (encoding == "rgba8")
+    l = {CV_8UC4, 4, cv::COLOR_RGBA2BGR};
+  else if (encoding == "mono8" || encoding == "8UC1")
+    l = {CV_8UC1, 1, cv::COLOR_GRAY2BGR};
+  else if (encoding == "mono16" || encoding == "16UC1")
+    l = {CV_16UC1, 2, cv::COLOR_GRAY2BGR};
+  else if (encoding == "bayer_rggb8")
+    l = {CV_8UC1, 1, cv::COLOR_BayerBG2BGR};
+  else if (encoding == "bayer_bggr8")
+    l = {CV_8UC1, 1, cv::COLOR_BayerRG2BGR};
+  else if (encoding == "bayer_gbrg8")
+    l = {CV_8UC1, 1, cv::COLOR_BayerGR2BGR};
+  else if (encoding == "bayer_grbg8")
+    l = {CV_8UC1, 1, cv::COLOR_BayerGB2BGR};
+  else
+    return false;
   return true;
 }
 
@@ -44,8 +54,8 @@ cv::Mat rows_of(const Image& image, const Layout& l) {
   if (image.width == 0 || image.height == 0)
     throw core::Error(fmt::format("zero-sized image ({}x{})", image.width, image.height));
   if (image.width > 65535 || image.height > 65535)
-    throw core::Error(fmt::format("image {}x{} exceeds 65535 pixels a side", image.width,
-                                  image.height));
+    throw core::Error(
+        fmt::format("image {}x{} exceeds 65535 pixels a side", image.width, image.height));
   const std::uint64_t row_bytes = std::uint64_t{image.width} * l.bytes_per_pixel;
   if (image.step < row_bytes)
     throw core::Error(fmt::format("step {} is shorter than a row of {} {} pixels ({} bytes)",
@@ -62,7 +72,8 @@ cv::Mat rows_of(const Image& image, const Layout& l) {
   if (l.bytes_per_pixel == 2 && (image.is_bigendian != 0) != host_big) {
     for (int r = 0; r < out.rows; ++r) {
       auto* p = out.ptr<std::uint16_t>(r);
-      for (int c = 0; c < out.cols; ++c) p[c] = static_cast<std::uint16_t>((p[c] >> 8) | (p[c] << 8));
+      for (int c = 0; c < out.cols; ++c)
+        p[c] = static_cast<std::uint16_t>((p[c] >> 8) | (p[c] << 8));
     }
   }
   return out;
@@ -73,9 +84,10 @@ cv::Mat rows_of(const Image& image, const Layout& l) {
 cv::Mat image_to_bgr(const Image& image) {
   Layout l{};
   if (!layout_of(image.encoding, l))
-    throw core::Error(fmt::format("image encoding '{}' is not read (rgb8, bgr8, rgba8, bgra8, "
-                                  "mono8, mono16, bayer_rggb8/bggr8/gbrg8/grbg8)",
-                                  image.encoding));
+    throw core::Error(
+        fmt::format("image encoding '{}' is not read (rgb8, bgr8, rgba8, bgra8, "
+                    "mono8, mono16, bayer_rggb8/bggr8/gbrg8/grbg8)",
+                    image.encoding));
   cv::Mat m = rows_of(image, l);
   if (l.cv_type == CV_16UC1) m.convertTo(m, CV_8UC1, 1.0 / 257.0);
   if (l.to_bgr < 0) return m;
@@ -100,11 +112,12 @@ bool compressed_is_rgb(const std::string& format) {
 
 ConvertedImage convert_compressed(const CompressedImage& image) {
   std::string format;
-  for (char ch : image.format) format += static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  for (char ch : image.format)
+    format += static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
   if (format.find("jpeg") == std::string::npos && format.find("jpg") == std::string::npos &&
       format.find("png") == std::string::npos)
-    throw core::Error(fmt::format("compressed image format '{}' is not read (jpeg, png)",
-                                  image.format));
+    throw core::Error(
+        fmt::format("compressed image format '{}' is not read (jpeg, png)", image.format));
   if (image.data.empty()) throw core::Error("zero-sized image (no data)");
   const std::string bytes(image.data.begin(), image.data.end());
   std::istringstream in(bytes);

@@ -47,9 +47,8 @@ std::optional<core::Pose2> OdometryTrack::at(std::int64_t stamp_ns,
     if (stamp_ns - samples_.back().stamp_ns > tolerance_ns) return std::nullopt;
     return samples_.back().pose;
   }
-  const auto hi = std::lower_bound(
-      samples_.begin(), samples_.end(), stamp_ns,
-      [](const Sample& s, std::int64_t t) { return s.stamp_ns < t; });
+  const auto hi = std::lower_bound(samples_.begin(), samples_.end(), stamp_ns,
+                                   [](const Sample& s, std::int64_t t) { return s.stamp_ns < t; });
   if (hi->stamp_ns == stamp_ns) return hi->pose;
   const auto lo = hi - 1;
   const double t = static_cast<double>(stamp_ns - lo->stamp_ns) /

@@ -60,8 +60,8 @@ std::optional<std::size_t> configured(const BagSummary& bag, const std::string& 
     return std::nullopt;
   }
   if (!is_any<T...>(bag.topics[*i].type)) {
-    sel.errors.push_back(fmt::format("{} = {}: type {} is not {}", key, name, bag.topics[*i].type,
-                                     what));
+    sel.errors.push_back(
+        fmt::format("{} = {}: type {} is not {}", key, name, bag.topics[*i].type, what));
     return std::nullopt;
   }
   if (!decodable(bag.topics[*i])) {
@@ -74,9 +74,8 @@ std::optional<std::size_t> configured(const BagSummary& bag, const std::string& 
 
 // One of several candidates by preferred names, else an error naming the key that picks one.
 std::optional<std::size_t> pick(const BagSummary& bag, const std::vector<std::size_t>& found,
-                                const std::vector<std::string>& preferred,
-                                const std::string& role, const std::string& key,
-                                TopicSelection& sel, std::string& why) {
+                                const std::vector<std::string>& preferred, const std::string& role,
+                                const std::string& key, TopicSelection& sel, std::string& why) {
   if (found.size() == 1) {
     why = "the only candidate";
     return found[0];
@@ -87,8 +86,8 @@ std::optional<std::size_t> pick(const BagSummary& bag, const std::vector<std::si
         why = fmt::format("preferred name among {}", list_names(bag, found));
         return i;
       }
-  sel.errors.push_back(fmt::format("several {} topics ({}): pick one with {}", role,
-                                   list_names(bag, found), key));
+  sel.errors.push_back(
+      fmt::format("several {} topics ({}): pick one with {}", role, list_names(bag, found), key));
   return std::nullopt;
 }
 
@@ -132,10 +131,10 @@ void select_lasers(const BagSummary& bag, const ImportConfig& c, TopicSelection&
     for (std::size_t k = 1; k < topics.size(); ++k)
       if (bag.topics[topics[k]].message_count > bag.topics[topics[best]].message_count) best = k;
     sel.primary = best;
-    sel.notes.push_back(fmt::format(
-        "lasers: {} ({}), primary {} (most scans)", list_names(bag, topics),
-        found.size() == 1 ? "the only LaserScan topic" : "every /<laser>/scan topic",
-        bag.topics[topics[best]].name));
+    sel.notes.push_back(
+        fmt::format("lasers: {} ({}), primary {} (most scans)", list_names(bag, topics),
+                    found.size() == 1 ? "the only LaserScan topic" : "every /<laser>/scan topic",
+                    bag.topics[topics[best]].name));
   }
   std::set<std::string> names;
   for (std::size_t k = 0; k < topics.size(); ++k) {
@@ -145,9 +144,10 @@ void select_lasers(const BagSummary& bag, const ImportConfig& c, TopicSelection&
                  ? c.laser_names[k]
                  : laser_name_from_topic(bag.topics[topics[k]].name);
     if (!names.insert(l.name).second)
-      sel.errors.push_back(fmt::format("two lasers would both be named '{}': name them with "
-                                       "import.laser_names",
-                                       l.name));
+      sel.errors.push_back(
+          fmt::format("two lasers would both be named '{}': name them with "
+                      "import.laser_names",
+                      l.name));
     sel.lasers.push_back(l);
   }
 }
@@ -172,9 +172,9 @@ void select_camera(const BagSummary& bag, const ImportConfig& c, TopicSelection&
     if (cameras.empty()) {
       sel.notes.push_back("image: none (no Image or CompressedImage topic): frames without images");
     } else {
-      sel.image = pick(bag, cameras,
-                       {std::string(cv::kCameraImage), std::string(cv::kCameraCompressed)},
-                       "camera image", "import.image_topic", sel, why);
+      sel.image =
+          pick(bag, cameras, {std::string(cv::kCameraImage), std::string(cv::kCameraCompressed)},
+               "camera image", "import.image_topic", sel, why);
       if (cameras.size() < found.size()) why += "; raw preferred over its /compressed twin";
     }
   }
@@ -205,15 +205,16 @@ void select_camera(const BagSummary& bag, const ImportConfig& c, TopicSelection&
         pick(bag, found, preferred, "CameraInfo", "import.camera_info_topic", sel, why);
   }
   if (sel.camera_info)
-    sel.notes.push_back(fmt::format("camera_info: {} ({})", bag.topics[*sel.camera_info].name, why));
+    sel.notes.push_back(
+        fmt::format("camera_info: {} ({})", bag.topics[*sel.camera_info].name, why));
 }
 
 void select_odometry(const BagSummary& bag, const ImportConfig& c, TopicSelection& sel) {
   if (c.odom_topic == std::string(cv::kTf)) {
     sel.odom_from_tf = true;
     if (!sel.tf) sel.errors.push_back("import.odom_topic = /tf: the bag has no /tf topic");
-    sel.notes.push_back(fmt::format("odometry: /tf {} -> {} (import.odom_topic)", c.odom_frame,
-                                    c.base_frame));
+    sel.notes.push_back(
+        fmt::format("odometry: /tf {} -> {} (import.odom_topic)", c.odom_frame, c.base_frame));
     return;
   }
   std::string why = "import.odom_topic";
@@ -233,9 +234,11 @@ void select_odometry(const BagSummary& bag, const ImportConfig& c, TopicSelectio
       }
       return;
     }
-    sel.odom = pick(bag, found, {std::string(cv::kOdom)}, "Odometry", "import.odom_topic", sel, why);
+    sel.odom =
+        pick(bag, found, {std::string(cv::kOdom)}, "Odometry", "import.odom_topic", sel, why);
   }
-  if (sel.odom) sel.notes.push_back(fmt::format("odometry: {} ({})", bag.topics[*sel.odom].name, why));
+  if (sel.odom)
+    sel.notes.push_back(fmt::format("odometry: {} ({})", bag.topics[*sel.odom].name, why));
 }
 
 template <class T>
@@ -275,8 +278,9 @@ void list_skipped(const BagSummary& bag, TopicSelection& sel) {
   for (std::size_t i = 0; i < bag.topics.size(); ++i) {
     if (used.count(i)) continue;
     const TopicInfo& t = bag.topics[i];
-    const bool known = is_any<LaserScan, Image, CompressedImage, CameraInfo, Odometry, TfMessage,
-                              StringMessage>(t.type);
+    const bool known =
+        is_any<LaserScan, Image, CompressedImage, CameraInfo, Odometry, TfMessage, StringMessage>(
+            t.type);
     std::string why = known ? "not selected" : "type not read by ctxmap";
     if (known && !decodable(t)) why = "message encoding '" + t.message_encoding + "' not read";
     sel.skipped.push_back(fmt::format("{} ({}): {}", t.name, t.type, why));
@@ -291,8 +295,8 @@ std::string laser_name_from_topic(const std::string& topic) {
   if (s.size() > 5 && s.compare(s.size() - 5, 5, "/scan") == 0) s.resize(s.size() - 5);
   std::string out;
   for (char ch : s) {
-    const bool ok = std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-' ||
-                    ch == '.';
+    const bool ok =
+        std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '-' || ch == '.';
     out += ok ? ch : '_';
   }
   while (!out.empty() && out.front() == '.') out.erase(out.begin());

@@ -235,9 +235,9 @@ FrameContents check_frame_data(const RecordingInfo& info, bool with_gt, int inde
     if (frame.image.empty() && frame.encoded_image.empty())
       bad("a ground-truth mask needs an image in the same frame");
     if (frame.gt_mask.type() != CV_16UC1) bad("ground-truth mask must be 16UC1");
-    if (frame.image.empty() ? (frame.gt_mask.cols != cal.camera.width ||
-                               frame.gt_mask.rows != cal.camera.height)
-                            : frame.gt_mask.size() != frame.image.size())
+    if (frame.image.empty()
+            ? (frame.gt_mask.cols != cal.camera.width || frame.gt_mask.rows != cal.camera.height)
+            : frame.gt_mask.size() != frame.image.size())
       bad("ground-truth mask and image differ in size");
   }
   std::vector<bool> has_beams(nl, false);

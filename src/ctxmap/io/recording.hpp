@@ -100,7 +100,7 @@ class Recording {
 struct FrameData {
   std::int64_t stamp_ns = 0;
   core::Pose2 odom;
-  cv::Mat image;                          // BGR 8UC3
+  cv::Mat image;  // BGR 8UC3
   // Instead of image: a JPEG or PNG file's bytes (a bag's CompressedImage), stored as they are
   // under images/NNNNNN.<jpg|png> by their content; their header must give the camera's size.
   std::string encoded_image;

@@ -4,6 +4,7 @@
 
 #include <string>
 
+#include "ctxmap/bag/import_config.hpp"
 #include "ctxmap/core/config_fields.hpp"
 #include "ctxmap/pipeline/eval_stage.hpp"
 #include "ctxmap/pipeline/fusion_stage.hpp"
@@ -17,6 +18,7 @@ namespace ctxmap::pipeline {
 
 struct PipelineConfig {
   sim::RecorderConfig simulate;
+  bag::ImportConfig importer;  // key "import" (a C++20 contextual keyword, hence the name)
   slam::SlamConfig slam;
   slam::OccupancyGridConfig map;
   PerceptionConfig perception;
@@ -29,6 +31,7 @@ struct PipelineConfig {
 template <class V>
 void visit_fields(V& v, PipelineConfig& c) {
   v.section("simulate", c.simulate, "the built-in recorder (ctxmap simulate)");
+  v.section("import", c.importer, "ROS bags to recordings (ctxmap import, ctxmap run --bag)");
   v.section("slam", c.slam, "geometric mapping: particle-filter SLAM");
   v.section("map", c.map, "the occupancy grid and point map built from the final poses");
   v.section("perception", c.perception, "keyframes, segmentation, point-to-pixel projection");
