@@ -18,6 +18,7 @@
 #include "ctxmap/core/progress.hpp"
 #include "ctxmap/io/recording.hpp"
 #include "ctxmap/io/recording_layout.hpp"
+#include "ctxmap/io/recording_limits.hpp"
 #include "ctxmap/io/recording_yaml.hpp"
 
 namespace ctxmap::bag {
@@ -60,10 +61,12 @@ class Importer {
       return decode_message<T>(sum_.topics[m.topic], m.data);
     } catch (const core::Error& e) {
       TopicUse& use = use_of(m.topic);
-      if (use.dropped["undecodable"]++ == 0)
-        first_errors_.push_back(fmt::format("{}: message at log time {} s: {}",
-                                            sum_.topics[m.topic].name, seconds(m.log_time_ns),
-                                            e.what()));
+      if (use.dropped["undecodable"]++ == 0) {
+        std::string line = fmt::format("{}: message at log time {} s: {}",
+                                       sum_.topics[m.topic].name, seconds(m.log_time_ns), e.what());
+        if (std::find(first_errors_.begin(), first_errors_.end(), line) == first_errors_.end())
+          first_errors_.push_back(std::move(line));
+      }
       return std::nullopt;
     }
   }
@@ -81,6 +84,7 @@ class Importer {
     u.role = role;
   }
 
+  void set_roles();
   void select();
   void pass1();
   void pass1_message(const MessageView& m);
@@ -115,10 +119,7 @@ class Importer {
   std::unique_ptr<core::Progress> progress_;
 };
 
-void Importer::select() {
-  sel_ = select_topics(sum_, c_);
-  if (!sel_.errors.empty()) throw core::Error(sel_.errors.front());
-  nl_ = sel_.lasers.size();
+void Importer::set_roles() {
   for (std::size_t k = 0; k < nl_; ++k)
     set_role(sel_.lasers[k].topic,
              "laser " + sel_.lasers[k].name + (k == sel_.primary ? " (primary)" : ""));
@@ -131,9 +132,17 @@ void Importer::select() {
   set_role(sel_.gt_objects, "ground-truth objects");
   set_role(sel_.gt_scene, "ground-truth scene");
   set_role(sel_.gt_mask, "ground-truth masks");
+  for (std::size_t k = 0; k < nl_; ++k)
+    set_role(sel_.gt_beams[k], "ground-truth beam ids " + sel_.lasers[k].name);
+}
+
+void Importer::select() {
+  sel_ = select_topics(sum_, c_);
+  if (!sel_.errors.empty()) throw core::Error(sel_.errors.front());
+  nl_ = sel_.lasers.size();
+  set_roles();
   std::size_t beams = 0;
   for (std::size_t k = 0; k < nl_; ++k) {
-    set_role(sel_.gt_beams[k], "ground-truth beam ids " + sel_.lasers[k].name);
     beams += sel_.gt_beams[k].has_value();
   }
   // Beam ids are all-or-nothing across lasers in a recording.
@@ -168,7 +177,14 @@ void Importer::pass1_message(const MessageView& m) {
   } else if (t == sel_.odom || t == sel_.gt_odom) {
     const auto o = decode<Odometry>(m);
     if (!o) return;
-    (t == sel_.odom ? odom_ : gt_).add(stamp(o->header, m), planar(o->pose));
+    const core::Pose2 p = planar(o->pose);
+    // The recording's plausibility bound (io::kMaxMagnitude): a NaN or 1e300 pose is not a pose.
+    if (!(std::abs(p.x) <= io::kMaxMagnitude && std::abs(p.y) <= io::kMaxMagnitude &&
+          std::abs(p.theta) <= io::kMaxMagnitude)) {
+      ++use.dropped["non-finite or implausible pose"];
+      return;
+    }
+    (t == sel_.odom ? odom_ : gt_).add(stamp(o->header, m), p);
     ++use.used;
   } else if (t == sel_.gt_objects || t == sel_.gt_scene) {
     auto& text = t == sel_.gt_objects ? objects_text_ : scene_text_;
@@ -204,8 +220,13 @@ void Importer::pass1() {
     return true;
   });
   // Pass 2 counts these topics' messages again.
-  for (std::size_t k = 0; k < nl_; ++k) use_of(sel_.lasers[k].topic).messages = 0;
-  if (sel_.image) use_of(*sel_.image).messages = 0;
+  auto reset = [&](std::size_t topic) {
+    TopicUse& u = use_of(topic);
+    u.messages = u.used = u.log_time_stamps = 0;
+    u.dropped.clear();
+  };
+  for (std::size_t k = 0; k < nl_; ++k) reset(sel_.lasers[k].topic);
+  if (sel_.image) reset(*sel_.image);
 }
 
 void Importer::build_odometry_from_tf() {
