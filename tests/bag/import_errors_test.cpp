@@ -145,6 +145,27 @@ TEST(ImportBadInput, NothingUsableLeavesNoRecording) {
     ADD_FAILURE() << "left behind: " << entry.path();
 }
 
+TEST(ImportBadInput, SchemaThatDiffersOrDoesNotParseNamesTheTopic) {
+  testing::TempDir dir("import-bad");
+  FakeBag same;
+  fill(same, 3);
+  same.set_schema(same.topic<LaserScan>("/front/scan"), MessageType<LaserScan>::definition());
+  EXPECT_EQ(import_bag(same, dir / "same", {}, false).frames, 3u);
+  FakeBag other;
+  fill(other, 3);
+  std::string def = MessageType<LaserScan>::definition();
+  def.replace(def.find("float32[] ranges"), 16, "float64[] ranges");
+  other.set_schema(other.topic<LaserScan>("/front/scan"), def);
+  std::string e = import_error(other, dir);
+  EXPECT_EQ(e.rfind("/front/scan: ", 0), 0u) << e;
+  EXPECT_NE(e.find("ranges"), std::string::npos) << e;
+  FakeBag broken;
+  fill(broken, 3);
+  broken.set_schema(broken.topic<Odometry>("/odom"), "std_msgs/Header header\nfloat64[ pose\n");
+  e = import_error(broken, dir);
+  EXPECT_EQ(e.rfind("/odom: ", 0), 0u) << e;
+}
+
 // Bounded: random corruptions of the payloads of a small bag with a camera; only core::Error
 // may escape, and a failed import leaves nothing behind.
 TEST(ImportFuzz, CorruptPayloadsOnlyRaiseErrors) {

@@ -10,7 +10,10 @@
 #include "ctxmap/bag/frame_sync.hpp"
 #include "ctxmap/bag/image_convert.hpp"
 #include "ctxmap/bag/message_decode.hpp"
+#include "ctxmap/bag/message_types.hpp"
+#include "ctxmap/bag/msg_schema.hpp"
 #include "ctxmap/bag/odometry_track.hpp"
+#include "ctxmap/bag/parallel_frame_writer.hpp"
 #include "ctxmap/bag/robot_model.hpp"
 #include "ctxmap/bag/topic_selection.hpp"
 #include "ctxmap/bag/transform_tree.hpp"
@@ -85,6 +88,9 @@ class Importer {
   }
 
   void set_roles();
+  template <class T>
+  void check_schema(std::optional<std::size_t> topic) const;
+  void check_schemas() const;
   void select();
   void pass1();
   void pass1_message(const MessageView& m);
@@ -93,7 +99,7 @@ class Importer {
   void pass2(io::RecordingWriter& writer);
   bool pass2_message(const MessageView& m, FrameSync<Item>& sync);
   std::optional<Item> image_item(const MessageView& m, std::int64_t& stamp_ns);
-  void write_frame(io::RecordingWriter& writer, FrameSync<Item>::Frame&& f);
+  void write_frame(ParallelFrameWriter& writer, FrameSync<Item>::Frame&& f);
   void write_ground_truth_files(io::RecordingWriter& writer);
   io::RecordingInfo recording_info(const fs::path& out) const;
 
@@ -119,6 +125,43 @@ class Importer {
   std::unique_ptr<core::Progress> progress_;
 };
 
+// A topic whose schema is not the one the typed decoder reads would decode into garbage: refused
+// in one line naming the topic. ROS 1 topics are decoded by the ROS 1 libraries, which check the
+// md5sum themselves; a topic without a schema is trusted by its type name.
+template <class T>
+void Importer::check_schema(std::optional<std::size_t> topic) const {
+  if (!topic) return;
+  const TopicInfo& t = sum_.topics[*topic];
+  if (t.schema.empty() || t.encoding != Encoding::kCdr || t.schema_encoding != "ros2msg") return;
+  std::string diff;
+  try {
+    diff = schema_difference(t.schema, MessageType<T>::definition(), t.type, t.name);
+  } catch (const core::Error& e) {
+    throw core::Error(fmt::format("{}: the bag's schema of {} does not parse: {}", t.name, t.type,
+                                  e.what()));
+  }
+  if (!diff.empty())
+    throw core::Error(fmt::format("{}: the bag's schema of {} is not the one ctxmap reads ({})",
+                                  t.name, t.type, diff));
+}
+
+void Importer::check_schemas() const {
+  for (const auto& l : sel_.lasers) check_schema<LaserScan>(l.topic);
+  if (sel_.image_compressed)
+    check_schema<CompressedImage>(sel_.image);
+  else
+    check_schema<Image>(sel_.image);
+  check_schema<CameraInfo>(sel_.camera_info);
+  check_schema<Odometry>(sel_.odom);
+  check_schema<TfMessage>(sel_.tf);
+  check_schema<TfMessage>(sel_.tf_static);
+  check_schema<Odometry>(sel_.gt_odom);
+  check_schema<StringMessage>(sel_.gt_objects);
+  check_schema<StringMessage>(sel_.gt_scene);
+  check_schema<Image>(sel_.gt_mask);
+  for (const auto& b : sel_.gt_beams) check_schema<LaserScan>(b);
+}
+
 void Importer::set_roles() {
   for (std::size_t k = 0; k < nl_; ++k)
     set_role(sel_.lasers[k].topic,
@@ -140,6 +183,7 @@ void Importer::select() {
   sel_ = select_topics(sum_, c_);
   if (!sel_.errors.empty()) throw core::Error(sel_.errors.front());
   nl_ = sel_.lasers.size();
+  check_schemas();
   set_roles();
   std::size_t beams = 0;
   for (std::size_t k = 0; k < nl_; ++k) {
@@ -381,7 +425,7 @@ bool Importer::pass2_message(const MessageView& m, FrameSync<Item>& sync) {
   return true;
 }
 
-void Importer::write_frame(io::RecordingWriter& writer, FrameSync<Item>::Frame&& f) {
+void Importer::write_frame(ParallelFrameWriter& writer, FrameSync<Item>::Frame&& f) {
   const auto tol = static_cast<std::int64_t>(c_.odom_extrapolation_s * 1e9);
   const auto pose = odom_.at(f.stamp_ns, tol);
   if (!pose) {
@@ -398,6 +442,10 @@ void Importer::write_frame(io::RecordingWriter& writer, FrameSync<Item>::Frame&&
       return;
     }
   }
+  if (with_beams_ && !f.items[nl_ + 2 + sel_.primary]) {
+    ++report_.frames_dropped["primary scan without its ground-truth beam ids"];
+    return;
+  }
   fd.scans.assign(nl_, {});
   if (with_beams_) fd.gt_beams.assign(nl_, {});
   for (std::size_t k = 0; k < nl_; ++k) {
@@ -406,10 +454,6 @@ void Importer::write_frame(io::RecordingWriter& writer, FrameSync<Item>::Frame&&
     if (with_beams_) {
       auto& ids = f.items[nl_ + 2 + k];
       if (!ids) {
-        if (k == sel_.primary) {
-          ++report_.frames_dropped["primary scan without its ground-truth beam ids"];
-          return;
-        }
         ++use_of(sel_.lasers[k].topic).dropped["scan without its ground-truth beam ids"];
         continue;
       }
@@ -433,10 +477,11 @@ void Importer::write_frame(io::RecordingWriter& writer, FrameSync<Item>::Frame&&
   }
   if (next_index_ == 0) first_stamp_ = f.stamp_ns;
   last_stamp_ = f.stamp_ns;
-  writer.write_frame(next_index_++, fd);
+  writer.push(next_index_++, std::move(fd));
 }
 
-void Importer::pass2(io::RecordingWriter& writer) {
+void Importer::pass2(io::RecordingWriter& recording) {
+  ParallelFrameWriter writer(recording, c_.threads);
   const std::int64_t half = half_median_period_ns(primary_stamps_);
   const std::int64_t fallback = half > 0 ? half : 50'000'000;
   const auto ns = [](double s) { return static_cast<std::int64_t>(std::llround(s * 1e9)); };
@@ -459,6 +504,7 @@ void Importer::pass2(io::RecordingWriter& writer) {
   progress_ = std::make_unique<core::Progress>("import", primary_stamps_.size(), "scans");
   bag_.read(topics, [&](const MessageView& m) { return pass2_message(m, sync); });
   sync.finish();
+  writer.finish();
   progress_->finish();
   const auto count = [&](std::size_t sensor, std::size_t topic) {
     const SyncCounts& s = sync.counts(sensor);

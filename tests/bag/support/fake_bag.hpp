@@ -27,6 +27,10 @@ class FakeBag : public bag::BagReader {
     summary_.topics.push_back(t);
     return summary_.topics.size() - 1;
   }
+  void set_schema(std::size_t topic, const std::string& ros2msg) {
+    summary_.topics[topic].schema_encoding = "ros2msg";
+    summary_.topics[topic].schema = ros2msg;
+  }
   template <class T>
   void add(const std::string& name, std::int64_t log_time_ns, const T& message) {
     add_raw(topic<T>(name), log_time_ns, bag::cdr::encode(message));
