@@ -10,7 +10,8 @@ namespace {
 TEST(BagInfo, ListsTopicsAndWhatAnImportWouldUse) {
   testing::FakeBag bag;
   LaserScan s;
-  for (int i = 0; i < 11; ++i) bag.add("/front/scan", 1'700'000'000'000'000'000 + i * 100'000'000LL, s);
+  for (int i = 0; i < 11; ++i)
+    bag.add("/front/scan", 1'700'000'000'000'000'000 + i * 100'000'000LL, s);
   bag.add("/odom", 1'700'000'000'000'000'000, Odometry{});
   bag.raw_topic("/rosout", "rcl_interfaces/msg/Log");
   const std::string text = bag_info_text(bag.summary(), {"a warning"}, {});

@@ -27,7 +27,7 @@ TEST(FrameSync, NearestWithinToleranceOnePerFrame) {
   sync.add(1, 1030, 2);  // sensor 1: two candidates for frame 1000, 1005 is nearer
   sync.add(1, 1005, 3);
   sync.add_frame(1100, 0);
-  sync.add(0, 1160, 4);  // 60 from 1100: beyond the tolerance
+  sync.add(0, 1150, 4);  // halfway to 1200, 50 from both: beyond the tolerance
   sync.add_frame(1200, 0);
   sync.add_frame(1300, 0);
   sync.finish();

@@ -55,7 +55,9 @@ TEST(ImportBadInput, ShortCdrPayloadIsSkippedAndCounted) {
   const ImportReport r = import_bag(bag, dir / "out", {}, false);
   EXPECT_EQ(r.frames, 20u);
   for (const auto& t : r.topics)
-    if (t.topic == "/front/scan") EXPECT_EQ(t.dropped.at("undecodable"), 1u);
+    if (t.topic == "/front/scan") {
+      EXPECT_EQ(t.dropped.at("undecodable"), 1u);
+    }
   EXPECT_NE(r.text().find("undecodable"), std::string::npos);
   bool named = false;
   for (const auto& w : r.warnings) named |= w.find("/front/scan: message at log time") == 0;
@@ -96,22 +98,24 @@ TEST(ImportBadInput, NoLaserNoOdometryZeroFocalLength) {
 
 TEST(ImportBadInput, TfLoopAndOdometryOutsideTheFrames) {
   testing::TempDir dir("import-bad");
+  // front_laser -> a -> b -> a: tf2 walks the loop looking for base_link and gives up; the
+  // import names the laser's frame and the key that supplies its pose.
   FakeBag loop;
-  fill(loop);
-  TfMessage tf;
-  tf.transforms.push_back(testing::static_tf("front_laser", "mid", core::Iso3::Identity()));
-  tf.transforms.push_back(testing::static_tf("mid", "base_link", core::Iso3::Identity()));
-  loop.add("/tf_static", 1'700'000'000'100'000'000, tf);
-  // tf2 refuses the second parent of base_link's chain or reports the loop: either way an error
-  // or a warning, never a hang or a crash.
-  try {
-    const ImportReport r = import_bag(loop, dir / "loop", {}, false);
-    EXPECT_FALSE(r.warnings.empty());
-  } catch (const core::Error& e) {
-    EXPECT_FALSE(std::filesystem::exists(dir / "loop"));
-  }
-  FakeBag late_odom;
   const std::int64_t t0 = 1'700'000'000'000'000'000;
+  for (int i = 0; i < 5; ++i) {
+    const std::int64_t t = t0 + i * 100'000'000LL;
+    loop.add("/odom", t, testing::odometry(t, "odom", {}));
+    loop.add("/front/scan", t, testing::laser_scan(spec(), t, std::vector<float>(5, 2)));
+  }
+  TfMessage tf;
+  tf.transforms.push_back(testing::static_tf("a", "front_laser", core::Iso3::Identity()));
+  tf.transforms.push_back(testing::static_tf("b", "a", core::Iso3::Identity()));
+  tf.transforms.push_back(testing::static_tf("a", "b", core::Iso3::Identity()));
+  loop.add("/tf_static", t0, tf);
+  const std::string e = import_error(loop, dir);
+  EXPECT_NE(e.find("front_laser"), std::string::npos) << e;
+  EXPECT_NE(e.find("import.extrinsics"), std::string::npos) << e;
+  FakeBag late_odom;
   for (int i = 0; i < 10; ++i) {
     const std::int64_t t = t0 + i * 100'000'000LL;
     if (i >= 5) late_odom.add("/odom", t, testing::odometry(t, "odom", {0.1 * i, 0, 0}));

@@ -24,7 +24,8 @@ LaserScan scan(float amin, float inc, std::size_t n, const std::string& frame) {
 
 std::vector<core::Vec3> base_points(const core::LaserSpec& spec, const std::vector<float>& r) {
   std::vector<core::Vec3> out;
-  for (const auto& p : core::scan_points_laser(spec, r)) out.push_back(spec.extrinsics.to_iso3() * p);
+  for (const auto& p : core::scan_points_laser(spec, r))
+    out.push_back(spec.extrinsics.to_iso3() * p);
   return out;
 }
 
@@ -57,7 +58,9 @@ TEST(RobotModel, UpsideDownLaserSeesTheWallWhereItIs) {
     EXPECT_NEAR(pts[j].x(), 2.0, 1e-5) << j;
     EXPECT_NEAR(pts[j].z(), 0.2, 1e-9);
     EXPECT_NEAR(pts[j].y(), y_expected[n - 1 - j], 1e-5) << j;  // reversed order
-    if (j > 0) EXPECT_GT(pts[j].y(), pts[j - 1].y());          // counter-clockwise
+    if (j > 0) {
+      EXPECT_GT(pts[j].y(), pts[j - 1].y());  // counter-clockwise
+    }
   }
 }
 
@@ -134,8 +137,8 @@ TEST(RobotModel, MissingExtrinsicNamesTheConfigKey) {
   TransformTree tree;
   const CameraInput none;
   try {
-    build_robot_model({{"/front/scan", "front", scan(-1.0f, 0.01f, 11, "front_laser")}}, none,
-                      tree, {});
+    build_robot_model({{"/front/scan", "front", scan(-1.0f, 0.01f, 11, "front_laser")}}, none, tree,
+                      {});
     FAIL();
   } catch (const core::Error& e) {
     EXPECT_NE(std::string(e.what()).find("import.extrinsics"), std::string::npos) << e.what();

@@ -137,8 +137,8 @@ void Importer::check_schema(std::optional<std::size_t> topic) const {
   try {
     diff = schema_difference(t.schema, MessageType<T>::definition(), t.type, t.name);
   } catch (const core::Error& e) {
-    throw core::Error(fmt::format("{}: the bag's schema of {} does not parse: {}", t.name, t.type,
-                                  e.what()));
+    throw core::Error(
+        fmt::format("{}: the bag's schema of {} does not parse: {}", t.name, t.type, e.what()));
   }
   if (!diff.empty())
     throw core::Error(fmt::format("{}: the bag's schema of {} is not the one ctxmap reads ({})",
@@ -481,7 +481,7 @@ void Importer::write_frame(ParallelFrameWriter& writer, FrameSync<Item>::Frame&&
 }
 
 void Importer::pass2(io::RecordingWriter& recording) {
-  ParallelFrameWriter writer(recording, c_.threads);
+  ParallelFrameWriter writer(recording, 0);  // all hardware threads
   const std::int64_t half = half_median_period_ns(primary_stamps_);
   const std::int64_t fallback = half > 0 ? half : 50'000'000;
   const auto ns = [](double s) { return static_cast<std::int64_t>(std::llround(s * 1e9)); };

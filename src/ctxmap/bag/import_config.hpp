@@ -71,7 +71,6 @@ struct ImportConfig {
   std::vector<ImportExtrinsic> extrinsics;
   bool ground_truth = true;  // read the /ground_truth/* topics when the bag has them
   std::string name;          // recording name, "" = the bag's file name
-  int threads = 0;           // frame-writing threads (PNG encoding), 0 = all hardware threads
 };
 
 template <class V>
@@ -107,8 +106,6 @@ void visit_fields(V& v, ImportConfig& c) {
   v.list("extrinsics", c.extrinsics, "poses of sensor frames that /tf_static does not give");
   v.field("ground_truth", c.ground_truth, "import the /ground_truth/* topics when present");
   v.field("name", c.name, "recording name; \"\" = the bag's file name");
-  v.field("threads", c.threads, "threads writing frames (PNG encoding); 0 = all hardware threads",
-          at_least(0));
   v.rule("laser_names", c.laser_names.empty() || c.laser_names.size() == c.laser_topics.size(),
          "must name every laser of laser_topics (or be empty)");
 }

@@ -6,8 +6,8 @@ namespace ctxmap::bag {
 
 ParallelFrameWriter::ParallelFrameWriter(io::RecordingWriter& writer, int threads)
     : writer_(writer) {
-  const int n = threads > 0 ? threads
-                            : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  const int n =
+      threads > 0 ? threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   capacity_ = 2 * static_cast<std::size_t>(n);
   for (int i = 0; i < n; ++i) threads_.emplace_back([this] { work(); });
 }

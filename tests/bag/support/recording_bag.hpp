@@ -28,8 +28,7 @@ inline bag::TransformStamped static_tf(const std::string& parent, const std::str
   return s;
 }
 
-inline bag::Odometry odometry(std::int64_t stamp, const std::string& frame,
-                              const core::Pose2& p) {
+inline bag::Odometry odometry(std::int64_t stamp, const std::string& frame, const core::Pose2& p) {
   bag::Odometry o;
   o.header = {stamp, frame};
   o.child_frame_id = "base_link";
@@ -91,8 +90,8 @@ inline void add_frames(const io::Recording& rec, FakeBag& bag) {
     const std::int64_t t = f.stamp_ns;
     bag.add(std::string(cv::kOdom), t, odometry(t, "odom", f.odom));
     if (gt && !gt->poses.empty())
-      bag.add(std::string(cv::kGtOdom), t, odometry(t, std::string(cv::kGtWorldFrame),
-                                                    gt->poses[i]));
+      bag.add(std::string(cv::kGtOdom), t,
+              odometry(t, std::string(cv::kGtWorldFrame), gt->poses[i]));
     for (std::size_t k = 0; k < cal.lasers.size(); ++k) {
       if (f.scans[k].empty()) continue;
       bag.add(cv::laser_topic(cal.lasers[k].name), t,
