@@ -92,5 +92,26 @@ TEST(ImportRoundTrip, ExistingOutputRefusedUnlessOverwrite) {
   EXPECT_NO_THROW(bag::import_bag(bag, dir / "out", {}, true));
 }
 
+TEST(ImportRoundTrip, OdometryFromTfAndJpegBytesKept) {
+  testing::TempDir dir("import-rt");
+  const io::Recording rec = small_recording(dir);
+  FakeBag bag;
+  testing::recording_to_bag(rec, bag, {true, true});
+  const bag::ImportReport report = bag::import_bag(bag, dir / "out", {}, false);
+  const io::Recording out = io::Recording::open(dir / "out");
+  ASSERT_EQ(out.frames().size(), rec.frames().size()) << report.text();
+  for (std::size_t i = 0; i < rec.frames().size(); ++i) {
+    EXPECT_NEAR(out.frames()[i].odom.x, rec.frames()[i].odom.x, 1e-9);
+    EXPECT_NEAR(out.frames()[i].odom.y, rec.frames()[i].odom.y, 1e-9);
+    EXPECT_NEAR(core::normalize_angle(out.frames()[i].odom.theta - rec.frames()[i].odom.theta), 0.0,
+                1e-9);
+    if (rec.frames()[i].image.empty()) continue;
+    // The JPEG file itself, not a re-encoding.
+    EXPECT_EQ(testing::read_text(out.dir() / out.frames()[i].image),
+              testing::read_text(rec.dir() / rec.frames()[i].image))
+        << i;
+  }
+}
+
 }  // namespace
 }  // namespace ctxmap

@@ -81,14 +81,45 @@ inline std::string read_text(const std::filesystem::path& p) {
   return s.str();
 }
 
-inline void add_frames(const io::Recording& rec, FakeBag& bag) {
+struct BagOptions {
+  bool odom_on_tf = false;  // odometry as /tf odom -> base_link instead of /odom
+  bool compressed = false;  // images as CompressedImage: the recording's JPEG files as they are
+};
+
+inline void add_image(const io::Recording& rec, std::size_t i, const BagOptions& o, FakeBag& bag) {
+  namespace cv = bag::conventions;
+  const std::int64_t t = rec.frames()[i].stamp_ns;
+  if (!o.compressed) {
+    bag.add(std::string(cv::kCameraImage), t, bgr_image(t, rec.load_image(i), "bgr8"));
+    return;
+  }
+  bag::CompressedImage ci;
+  ci.header = {t, std::string(cv::kCameraOpticalFrame)};
+  ci.format = "bgr8; jpeg compressed bgr8";
+  const std::string bytes = read_text(rec.dir() / rec.frames()[i].image);
+  ci.data.assign(bytes.begin(), bytes.end());
+  bag.add(std::string(cv::kCameraCompressed), t, ci);
+}
+
+inline void add_odometry(std::int64_t t, const core::Pose2& p, const BagOptions& o, FakeBag& bag) {
+  if (!o.odom_on_tf) {
+    bag.add(std::string(bag::conventions::kOdom), t, odometry(t, "odom", p));
+    return;
+  }
+  bag::TfMessage tf;
+  tf.transforms.push_back(static_tf("odom", "base_link", p.to_iso3()));
+  tf.transforms.back().header.stamp_ns = t;
+  bag.add(std::string(bag::conventions::kTf), t, tf);
+}
+
+inline void add_frames(const io::Recording& rec, const BagOptions& o, FakeBag& bag) {
   namespace cv = bag::conventions;
   const auto& cal = rec.calibration();
   const auto& gt = rec.ground_truth();
   for (std::size_t i = 0; i < rec.frames().size(); ++i) {
     const auto& f = rec.frames()[i];
     const std::int64_t t = f.stamp_ns;
-    bag.add(std::string(cv::kOdom), t, odometry(t, "odom", f.odom));
+    add_odometry(t, f.odom, o, bag);
     if (gt && !gt->poses.empty())
       bag.add(std::string(cv::kGtOdom), t,
               odometry(t, std::string(cv::kGtWorldFrame), gt->poses[i]));
@@ -104,7 +135,7 @@ inline void add_frames(const io::Recording& rec, FakeBag& bag) {
       }
     }
     if (!f.image.empty()) {
-      bag.add(std::string(cv::kCameraImage), t, bgr_image(t, rec.load_image(i), "bgr8"));
+      add_image(rec, i, o, bag);
       bag.add(std::string(cv::kCameraInfo), t, camera_info(cal, t));
       if (gt && gt->has_masks)
         bag.add(std::string(cv::kGtMask), t, bgr_image(t, rec.load_gt_mask(i), "mono16"));
@@ -126,7 +157,7 @@ inline void add_tf_static(const core::Calibration& cal, std::int64_t t, FakeBag&
   bag.add(std::string(cv::kTfStatic), t, tf);
 }
 
-inline void recording_to_bag(const io::Recording& rec, FakeBag& bag) {
+inline void recording_to_bag(const io::Recording& rec, FakeBag& bag, const BagOptions& o = {}) {
   namespace cv = bag::conventions;
   const std::int64_t t0 = rec.frames().front().stamp_ns;
   const std::int64_t t1 = rec.frames().back().stamp_ns;
@@ -140,7 +171,7 @@ inline void recording_to_bag(const io::Recording& rec, FakeBag& bag) {
       bag.add(std::string(cv::kGtScene), t0, scene);
     }
   }
-  add_frames(rec, bag);
+  add_frames(rec, o, bag);
   add_tf_static(rec.calibration(), t1, bag);
 }
 
