@@ -2,7 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <charconv>
 #include <cmath>
+#include <cstdlib>
 
 namespace ctxmap::bag {
 namespace {
@@ -41,6 +43,15 @@ Eigen::Isometry3d base_from(const std::string& frame, const std::string& what,
                     what, c.base_frame, frame, error, frame));
   notes.push_back(fmt::format("{}: extrinsic {} -> {} from /tf_static", what, c.base_frame, frame));
   return *t;
+}
+
+// LaserScan carries float32: 0.05f is 0.05000000074505806 as a double. The shortest decimal that
+// reads back to the same float (0.05) is what the driver meant, and what the recording shows.
+double decimal(float f) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, f);
+  *r.ptr = '\0';
+  return std::strtod(buf, nullptr);
 }
 
 core::CameraModel camera_from_config(const ImportCamera& c) {
@@ -88,7 +99,12 @@ void build_camera(const CameraInput& cam, const TransformTree& tree, const Impor
   const Eigen::Isometry3d base_from_optical = base_from(frame, what, tree, c, model.notes);
   const Eigen::Isometry3d base_from_body = base_from_optical * core::body_from_optical().inverse();
   cal.base_to_camera = core::XyzRpy::from_iso3(base_from_body);
-  cal.camera_name = frame.empty() ? "camera" : frame;
+  // "camera_optical_frame" -> "camera": the name of the camera, not of its optical frame.
+  std::string name = frame.empty() ? "camera" : frame;
+  const std::string suffix = "_optical_frame";
+  if (name.size() > suffix.size() && name.ends_with(suffix))
+    name.resize(name.size() - suffix.size());
+  cal.camera_name = name;
 }
 
 }  // namespace
@@ -97,7 +113,7 @@ void laser_geometry(const LaserScan& first, const std::string& topic,
                     const Eigen::Isometry3d& base_from_laser, core::LaserSpec& spec,
                     LaserConversion& conv) {
   const std::size_t n = first.ranges.size();
-  const double inc = first.angle_increment;
+  const double inc = decimal(first.angle_increment);
   if (n == 0) throw core::Error(fmt::format("laser {}: the first scan has no ranges", topic));
   if (!std::isfinite(inc) || inc == 0.0 || !std::isfinite(first.angle_min))
     throw core::Error(fmt::format("laser {}: angle_increment {} / angle_min {} is not usable",
@@ -116,14 +132,15 @@ void laser_geometry(const LaserScan& first, const std::string& topic,
   conv.flipped = base_from_laser.linear().col(2).z() < 0.0;
   const double s = conv.flipped ? -1.0 : 1.0;
   if (conv.flipped) upright = base_from_laser * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX());
-  const double a_first = s * first.angle_min;
-  const double a_last = s * (first.angle_min + static_cast<double>(n - 1) * inc);
+  const double amin = decimal(first.angle_min);
+  const double a_first = s * amin;
+  const double a_last = s * (amin + static_cast<double>(n - 1) * inc);
   conv.reverse = s * inc < 0.0;
   spec.angle_increment = std::abs(inc);
   spec.angle_min = std::min(a_first, a_last);
   spec.angle_max = spec.angle_min + static_cast<double>(n - 1) * spec.angle_increment;
-  spec.range_min = first.range_min;
-  spec.range_max = first.range_max;
+  spec.range_min = decimal(first.range_min);
+  spec.range_max = decimal(first.range_max);
   spec.extrinsics = core::XyzRpy::from_iso3(upright);
   if (spec.beam_count() != static_cast<int>(n))
     throw core::Error(fmt::format("laser {}: {} ranges do not fit angle_increment {}", topic, n,
