@@ -547,6 +547,11 @@ void Importer::write_ground_truth_files(io::RecordingWriter& writer) {
 
 ImportReport Importer::run(const fs::path& out, bool overwrite) {
   core::validate(c_, "import");
+  std::error_code ec;
+  // Refused before the bag is read (the writer checks again when it starts).
+  if (!overwrite && fs::exists(fs::symlink_status(out, ec)))
+    throw core::Error("output directory already exists (choose another or allow overwriting)",
+                      {out.string(), 0, ""});
   report_.recording = out.string();
   report_.storage = to_string(sum_.storage);
   report_.bag = sum_.files.empty() ? "" : sum_.files.front().string();
