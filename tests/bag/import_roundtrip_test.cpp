@@ -54,6 +54,17 @@ TEST(ImportRoundTrip, SimulatedRecordingComesBackEqual) {
   const io::Recording out = io::Recording::open(dir / "out");
   ASSERT_EQ(out.frames().size(), rec.frames().size()) << report.text();
   EXPECT_EQ(report.frames, rec.frames().size());
+  const nlohmann::json j = report.json();
+  EXPECT_EQ(j["frames"], rec.frames().size());
+  EXPECT_TRUE(j["ground_truth"].get<bool>());
+  bool image_topic = false;
+  for (const auto& t : j["topics"])
+    if (t["topic"] == "/camera/image_raw") {
+      image_topic = true;
+      EXPECT_EQ(t["role"], "image");
+      EXPECT_EQ(t["used"], report.images);
+    }
+  EXPECT_TRUE(image_topic) << j.dump(2);
   expect_same_calibration(out.calibration(), rec.calibration());
   ASSERT_TRUE(out.ground_truth());
   const auto& gt = *out.ground_truth();
