@@ -127,7 +127,15 @@ TEST(RobotModel, CameraInfoProblemsNameTheTopic) {
   info.distortion_model = "rational_polynomial";
   info.d = {0.1, 0.01, 0, 0, 0, 0, 0, 0};
   EXPECT_EQ(camera_from_info(info, "/c").distortion.k1, 0.1);
-  info.d[5] = 0.2;  // k4: not in the camera model
+  info.d[5] = 0.2;  // k4, k5, k6: the rational model's denominator
+  info.d[7] = -0.05;
+  const auto rational = camera_from_info(info, "/c").distortion;
+  EXPECT_EQ(rational.k4, 0.2);
+  EXPECT_EQ(rational.k6, -0.05);
+  info.d.push_back(0.01);  // s1, a thin-prism term: not in the camera model
+  EXPECT_THROW(camera_from_info(info, "/c"), core::Error);
+  info.distortion_model = "plumb_bob";
+  info.d = {0.1, 0.01, 0, 0, 0, 0.2};  // a sixth plumb_bob coefficient is no plumb_bob lens
   EXPECT_THROW(camera_from_info(info, "/c"), core::Error);
   info.width = 0;
   EXPECT_THROW(camera_from_info(info, "/c"), core::Error);

@@ -171,14 +171,21 @@ core::CameraModel camera_from_info(const CameraInfo& info, const std::string& to
   const std::string& model = info.distortion_model;
   const bool all_zero = std::all_of(d.begin(), d.end(), [](double v) { return v == 0.0; });
   if (model == "plumb_bob" || model == "rational_polynomial") {
-    // k4..k6 (the rational model's denominator) are not in our camera model: only zeros fit.
-    for (std::size_t i = 5; i < d.size(); ++i)
+    // plumb_bob: k1, k2, p1, p2, k3; rational_polynomial adds the denominator k4, k5, k6. Further
+    // coefficients (OpenCV's thin-prism and tilt terms) are not in the camera model.
+    const std::size_t known = model == "plumb_bob" ? 5 : 8;
+    for (std::size_t i = known; i < d.size(); ++i)
       if (d[i] != 0.0)
-        throw core::Error(
-            fmt::format("CameraInfo {}: distortion '{}' with D[{}] = {} (k4..k6 "
-                        "are not supported, only k1, k2, p1, p2, k3)",
-                        topic, model, i, d[i]));
+        throw core::Error(fmt::format(
+            "CameraInfo {}: distortion '{}' with D[{}] = {} (the camera model reads {} "
+            "coefficients: k1, k2, p1, p2, k3{})",
+            topic, model, i, d[i], known, known == 8 ? ", k4, k5, k6" : ""));
     m.distortion = {coef(0), coef(1), coef(2), coef(3), coef(4)};
+    if (known == 8) {
+      m.distortion.k4 = coef(5);
+      m.distortion.k5 = coef(6);
+      m.distortion.k6 = coef(7);
+    }
   } else if (model == "equidistant") {
     throw core::Error(
         fmt::format("CameraInfo {}: distortion model 'equidistant' (fisheye) is "
