@@ -2,6 +2,11 @@
 // Each subcommand registers itself on the root app; main() only wires them and reports errors.
 
 #include <CLI/CLI.hpp>
+#include <cstdint>
+#include <filesystem>
+#include <string>
+
+#include "ctxmap/bag/export.hpp"
 
 namespace ctxmap::app {
 
@@ -14,5 +19,14 @@ void register_trajectory_eval(CLI::App& app);
 void register_perception(CLI::App& app);
 void register_reason(CLI::App& app);
 void register_run(CLI::App& app);
+void register_export_bag(CLI::App& app);
+
+// --storage, --compression, --images of export-bag (and simulate --bag), as typed.
+struct BagOptionArgs {
+  std::string storage = "mcap", compression = "none", images = "jpeg";
+  bag::ExportOptions parse() const;  // throws core::Error naming the option
+};
+void add_bag_options(CLI::App& cmd, BagOptionArgs& args);
+std::uintmax_t bag_bytes(const std::filesystem::path& out);  // a file, or a directory's files
 
 }  // namespace ctxmap::app

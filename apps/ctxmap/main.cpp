@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   ctxmap::app::register_perception(app);
   ctxmap::app::register_reason(app);
   ctxmap::app::register_run(app);
+  ctxmap::app::register_export_bag(app);
   ctxmap::app::register_config(app);
   try {
     app.parse(argc, argv);
