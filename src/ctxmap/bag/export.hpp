@@ -35,8 +35,9 @@ WriterOptions writer_options(const ExportOptions& options);
 // not close writer. Throws core::Error on a recording file that cannot be read.
 void export_bag(const io::Recording& recording, BagWriter& writer, const ExportOptions& options);
 
-// create_bag + the above + close. An existing out is refused unless overwrite; on any error
-// nothing is left under out (the writer works on a temporary path and renames at close).
+// The writer of options.storage (create_mcap, create_rosbag2_sqlite) + the above + close. An
+// existing out is refused unless overwrite; on any error nothing is left under out (the writer
+// works on a temporary path and renames at close).
 void export_bag(const io::Recording& recording, const std::filesystem::path& out,
                 const ExportOptions& options, bool overwrite);
 
