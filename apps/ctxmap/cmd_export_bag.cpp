@@ -8,17 +8,18 @@
 
 namespace ctxmap::app {
 
-void add_bag_options(CLI::App& cmd, BagOptionArgs& args) {
+void add_bag_options(CLI::App& cmd, BagOptionArgs& args, const std::string& prefix) {
   cmd.add_option("--storage", args.storage,
                  "bag storage: mcap (one .mcap file) or sqlite3 (a "
                  "rosbag2 directory)")
       ->capture_default_str();
   cmd.add_option("--compression", args.compression,
-                 "none, zstd or lz4 (MCAP chunks); sqlite3: none or zstd (per message)")
+                 prefix + "none, zstd or lz4 (MCAP chunks); sqlite3: none or zstd (per message)")
       ->capture_default_str();
   cmd.add_option("--images", args.images,
-                 "jpeg: the recording's image files unchanged as sensor_msgs/CompressedImage; "
-                 "raw: decoded sensor_msgs/Image bgr8")
+                 prefix +
+                     "jpeg: the recording's image files unchanged as sensor_msgs/CompressedImage; "
+                     "raw: decoded sensor_msgs/Image bgr8")
       ->capture_default_str();
 }
 
@@ -55,7 +56,7 @@ void register_export_bag(CLI::App& app) {
   cmd->add_option("--recording", args->recording, "recording directory")->required();
   cmd->add_option("--out", args->out, "bag to create: a .mcap file, or a directory for sqlite3")
       ->required();
-  add_bag_options(*cmd, args->bag);
+  add_bag_options(*cmd, args->bag, "");
   cmd->add_flag("--force", args->force, "replace an existing bag");
   cmd->callback([args] {
     const bag::ExportOptions options = args->bag.parse();

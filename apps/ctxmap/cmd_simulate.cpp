@@ -51,12 +51,12 @@ void register_simulate(CLI::App& app) {
   cmd->add_option("--scene", args->scene, "scene file (YAML, docs/scenes.md)")->required();
   cmd->add_option("--out", args->out, "recording directory to create");
   cmd->add_option("--bag", args->bag,
-                  "also (or, without --out, only) write the recording as a ROS 2 bag, as "
-                  "export-bag does; without --out the recording is simulated into a temporary "
-                  "directory beside the bag and removed");
+                  "also write the recording as a ROS 2 bag, as export-bag does (both kept); "
+                  "without --out only the bag is kept (the recording is simulated into a "
+                  "temporary directory beside it and removed)");
   auto* seed = cmd->add_option("--seed", args->seed, "noise seed (default: the scene's)");
   cmd->add_option("--config", args->config, "pipeline configuration (its simulate section)");
-  add_bag_options(*cmd, args->bag_options);
+  add_bag_options(*cmd, args->bag_options, "with --bag: ");
   cmd->add_flag("--force", args->force, "replace an existing output directory (and bag)");
   cmd->callback([args, seed] {
     if (args->out.empty() && args->bag.empty())

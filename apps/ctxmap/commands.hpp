@@ -26,7 +26,8 @@ struct BagOptionArgs {
   std::string storage = "mcap", compression = "none", images = "jpeg";
   bag::ExportOptions parse() const;  // throws core::Error naming the option
 };
-void add_bag_options(CLI::App& cmd, BagOptionArgs& args);
+// prefix starts each option's help (simulate: "with --bag: ").
+void add_bag_options(CLI::App& cmd, BagOptionArgs& args, const std::string& prefix);
 std::uintmax_t bag_bytes(const std::filesystem::path& out);  // a file, or a directory's files
 
 }  // namespace ctxmap::app
