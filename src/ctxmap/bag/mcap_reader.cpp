@@ -10,6 +10,7 @@
 #include <map>
 #include <optional>
 #include <queue>
+#include <set>
 
 #include "ctxmap/bag/compression.hpp"
 #include "ctxmap/bag/crc32.hpp"
@@ -176,7 +177,18 @@ class McapReader final : public BagReader {
   void count_from_message_indexes();
   void count_by_loading_chunks();
   void load_chunk(const ChunkIndex& ci, LoadedChunk& out, const Filter& wanted, DataCrc* crc);
-  void decode_chunk(std::uint64_t offset, std::span<const std::uint8_t> content, LoadedChunk& out);
+  // records_crc, when given, receives the CRC of uncompressed records computed for the check.
+  void decode_chunk(std::uint64_t offset, std::span<const std::uint8_t> content, LoadedChunk& out,
+                    std::optional<std::uint32_t>* records_crc = nullptr);
+  static void crc_chunk(Crc32& crc, const LoadedChunk& c, std::span<const std::uint8_t> raw,
+                        const std::optional<std::uint32_t>& records_crc) {
+    if (!records_crc) return crc.update(raw);
+    // Uncompressed: the records' CRC was just computed for their own check, reuse it.
+    const auto start = static_cast<std::size_t>(c.records.data() - raw.data());
+    crc.update(raw.first(start));
+    crc.append(*records_crc, c.records.size());
+    crc.update(raw.subspan(start + c.records.size()));
+  }
   void collect_entries(std::uint64_t offset, LoadedChunk& out, const Filter& wanted);
   void read_indexed(const Filter& wanted, const std::function<bool(const MessageView&)>& visit);
   void crc_range(DataCrc& crc, std::uint64_t end);
@@ -333,16 +345,26 @@ void McapReader::load_summary(const Footer& footer, std::uint64_t footer_offset)
   }
 }
 
+// Counts come from the message indexes. Bytes come from the gaps between indexed messages, except
+// in a chunk where a channel appears for the first time: writers put its Schema and Channel
+// records there, between messages, so that chunk is loaded and its messages measured.
 void McapReader::count_from_message_indexes() {
+  std::vector<const ChunkIndex*> in_file_order;
+  for (const ChunkIndex& ci : chunks_) in_file_order.push_back(&ci);
+  std::sort(in_file_order.begin(), in_file_order.end(), [](const auto* a, const auto* b) {
+    return a->chunk_start_offset < b->chunk_start_offset;
+  });
   std::vector<std::uint8_t> bytes;
   std::vector<std::pair<std::uint64_t, std::size_t>> offsets;  // (offset in chunk, topic)
-  for (const ChunkIndex& ci : chunks_) {
-    const std::uint64_t start = ci.chunk_start_offset + ci.chunk_length;
-    if (ci.chunk_start_offset > file_.size() || !file_.fits(start, ci.message_index_length))
-      fail(ci.chunk_start_offset,
+  std::set<std::uint16_t> seen;
+  for (const ChunkIndex* ci : in_file_order) {
+    const std::uint64_t start = ci->chunk_start_offset + ci->chunk_length;
+    if (ci->chunk_start_offset > file_.size() || !file_.fits(start, ci->message_index_length))
+      fail(ci->chunk_start_offset,
            "ChunkIndex: the chunk's message indexes lie past the file's end");
-    file_.read(start, ci.message_index_length, bytes);
+    file_.read(start, ci->message_index_length, bytes);
     offsets.clear();
+    bool fresh = false;
     std::uint64_t pos = 0;
     RecordView r;
     while (at(start + pos, [&] { return next_record(bytes, pos, r); })) {
@@ -352,18 +374,25 @@ void McapReader::count_from_message_indexes() {
       if (ch == channel_topic_.end())
         fail(start + r.offset, "MessageIndex: channel " + std::to_string(mi.channel_id) +
                                    " has no Channel record in the summary");
+      fresh |= seen.insert(mi.channel_id).second;
       for (const auto& [time, offset] : mi.records) {
-        if (offset >= ci.uncompressed_size)
+        if (offset >= ci->uncompressed_size)
           fail(start + r.offset,
                "MessageIndex: offset " + std::to_string(offset) + " lies outside its chunk");
         offsets.emplace_back(offset, ch->second);
         count(Entry{time, time, ch->second, 0, 0});
       }
     }
+    if (fresh) {
+      LoadedChunk chunk;
+      load_chunk(*ci, chunk, Filter{}, nullptr);
+      for (const Entry& e : chunk.entries) summary_.topics[e.topic].bytes += e.data_size;
+      continue;
+    }
     std::sort(offsets.begin(), offsets.end());
     for (std::size_t i = 0; i < offsets.size(); ++i) {
       const std::uint64_t end =
-          i + 1 < offsets.size() ? offsets[i + 1].first : ci.uncompressed_size;
+          i + 1 < offsets.size() ? offsets[i + 1].first : ci->uncompressed_size;
       const std::uint64_t gap = end - offsets[i].first;
       summary_.topics[offsets[i].second].bytes += gap > kMessageFraming ? gap - kMessageFraming : 0;
     }
@@ -394,14 +423,16 @@ void McapReader::load_chunk(const ChunkIndex& ci, LoadedChunk& out, const Filter
       load_u64(&out.raw[1]) != ci.chunk_length - kRecordPrefix)
     fail(off, "ChunkIndex points at a " + op_name(out.raw[0]) +
                   " record, not a Chunk of its chunk_length");
+  std::optional<std::uint32_t> records_crc;
+  decode_chunk(off, std::span<const std::uint8_t>(out.raw).subspan(kRecordPrefix), out,
+               &records_crc);
   if (crc && crc->live && off >= crc->pos) {
     crc_range(*crc, off);
-    crc->crc.update(out.raw);
+    crc_chunk(crc->crc, out, out.raw, records_crc);
     crc->pos = off + ci.chunk_length;
   } else if (crc) {
     crc->live = false;  // chunks out of file order: the data CRC cannot be followed
   }
-  decode_chunk(off, std::span<const std::uint8_t>(out.raw).subspan(kRecordPrefix), out);
   collect_entries(off, out, wanted);
   if (!std::is_sorted(out.entries.begin(), out.entries.end(),
                       [](const Entry& a, const Entry& b) { return a.log_time < b.log_time; }))
@@ -410,7 +441,7 @@ void McapReader::load_chunk(const ChunkIndex& ci, LoadedChunk& out, const Filter
 }
 
 void McapReader::decode_chunk(std::uint64_t off, std::span<const std::uint8_t> content,
-                              LoadedChunk& out) {
+                              LoadedChunk& out, std::optional<std::uint32_t>* records_crc) {
   const Chunk c = at(off, [&] { return parse_chunk(content); });
   out.decompressed.clear();
   if (c.compression.empty()) {
@@ -427,6 +458,7 @@ void McapReader::decode_chunk(std::uint64_t off, std::span<const std::uint8_t> c
   }
   if (c.uncompressed_crc != 0) {
     const std::uint32_t crc = crc32(out.records);
+    if (records_crc && c.compression.empty()) *records_crc = crc;
     if (crc != c.uncompressed_crc)
       fail(off, "Chunk: uncompressed_crc mismatch (stored " + std::to_string(c.uncompressed_crc) +
                     ", computed " + std::to_string(crc) + ")");
@@ -616,8 +648,9 @@ bool McapReader::scan_record(std::uint8_t op, std::uint64_t pos, std::uint64_t l
     case Op::kChunk: {
       LoadedChunk c;
       file_.read(content_at, length, c.raw);
-      crc.update(c.raw);
-      decode_chunk(pos, c.raw, c);
+      std::optional<std::uint32_t> records_crc;
+      decode_chunk(pos, c.raw, c, &records_crc);
+      crc_chunk(crc, c, c.raw, records_crc);
       collect_entries(pos, c, Filter{});  // file order: no sort without an index
       for (const Entry& e : c.entries)
         if (!take(e, c.records)) return false;
