@@ -8,6 +8,8 @@
 #include "ctxmap/bag/rosbag2_metadata.hpp"
 #include "ctxmap/bag/rosbag2_writer.hpp"
 #include "ctxmap/core/error.hpp"
+#include "ctxmap/core/rng.hpp"
+#include "io/mutation.hpp"
 #include "rosbag2_test_util.hpp"
 #include "temp_dir.hpp"
 
@@ -280,6 +282,64 @@ TEST(Rosbag2Reader, WarnsWhereMetadataDisagreesWithTheData) {
   EXPECT_NE(reader->warnings()[0].find("message_count is 50, the files hold 40"), std::string::npos)
       << reader->warnings()[0];
   EXPECT_EQ(read_all(*reader).size(), 40u);
+}
+
+// The layouts of older rosbag2 releases: no schema, metadata or message_definitions tables, no
+// QoS column (schema versions 1-2, Dashing/Eloquent), and a version-3 metadata.yaml whose paths
+// are relative to the bag directory's parent.
+TEST(Rosbag2Reader, ReadsTheLayoutsOfOlderRosbag2) {
+  testing::TempDir tmp("rosbag2");
+  const fs::path dir = tmp / "old_bag";
+  fs::create_directories(dir);
+  const fs::path db3 = dir / "old_bag_0.db3";
+  sql(db3,
+      "CREATE TABLE topics(id INTEGER PRIMARY KEY, name TEXT NOT NULL, type TEXT NOT NULL, "
+      "serialization_format TEXT NOT NULL);"
+      "CREATE TABLE messages(id INTEGER PRIMARY KEY, topic_id INTEGER NOT NULL, "
+      "timestamp INTEGER NOT NULL, data BLOB NOT NULL);"
+      "INSERT INTO topics VALUES (5, '/chatter', 'std_msgs/msg/String', 'cdr');"
+      "INSERT INTO messages (topic_id, timestamp, data) VALUES (5, 30, x'01'), (5, 10, x'02'),"
+      " (5, 20, x'03');");
+  test::spit(dir / "metadata.yaml",
+             "rosbag2_bagfile_information:\n  version: 3\n  storage_identifier: sqlite3\n"
+             "  relative_file_paths:\n    - old_bag/old_bag_0.db3\n  message_count: 3\n"
+             "  topics_with_message_count:\n    - topic_metadata: {name: /chatter, type: "
+             "std_msgs/msg/String, serialization_format: cdr}\n      message_count: 3\n");
+  auto reader = open_rosbag2(dir, nullptr);
+  EXPECT_TRUE(reader->warnings().empty()) << reader->warnings().front();
+  EXPECT_EQ(reader->summary().files, std::vector<fs::path>{db3});
+  ASSERT_EQ(reader->summary().topics.size(), 1u);
+  EXPECT_EQ(reader->summary().topics[0].offered_qos, "");
+  std::vector<std::int64_t> times;
+  for (const Message& m : read_all(*reader)) times.push_back(m.log_time_ns);
+  EXPECT_EQ(times, (std::vector<std::int64_t>{10, 20, 30}));  // no index: sorted by SQLite
+}
+
+// Random damage to a .db3 (and its metadata.yaml beside it): opening and reading may fail, but
+// only ever with core::Error.
+TEST(Rosbag2Reader, FuzzedBagsOnlyThrowCoreError) {
+  testing::TempDir tmp("rosbag2");
+  const fs::path db3 = small_bag(tmp / "bag");
+  const std::string good_db3 = test::slurp(db3);
+  const std::string good_yaml = test::slurp(tmp / "bag/metadata.yaml");
+  core::Rng rng(4242);
+  int failed = 0;
+  const int iterations = 200;
+  for (int it = 0; it < iterations; ++it) {
+    const bool yaml = it % 3 == 0;
+    test::spit(yaml ? tmp / "bag/metadata.yaml" : db3,
+               io::test::mutate(yaml ? good_yaml : good_db3, rng));
+    try {
+      auto reader = open_rosbag2(tmp / "bag", nullptr);
+      read_all(*reader);
+    } catch (const core::Error&) {
+      ++failed;
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << "iteration " << it << ": non-core exception " << e.what();
+    }
+    test::spit(yaml ? tmp / "bag/metadata.yaml" : db3, yaml ? good_yaml : good_db3);
+  }
+  EXPECT_GT(failed, iterations / 10);
 }
 
 }  // namespace
