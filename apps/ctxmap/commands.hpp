@@ -2,6 +2,11 @@
 // Each subcommand registers itself on the root app; main() only wires them and reports errors.
 
 #include <CLI/CLI.hpp>
+#include <cstdint>
+#include <filesystem>
+#include <string>
+
+#include "ctxmap/bag/export.hpp"
 
 namespace ctxmap::app {
 
@@ -16,5 +21,15 @@ void register_reason(CLI::App& app);
 void register_run(CLI::App& app);
 void register_bag(CLI::App& app);     // bag info
 void register_import(CLI::App& app);  // import --bag
+void register_export_bag(CLI::App& app);
+
+// --storage, --compression, --images of export-bag (and simulate --bag), as typed.
+struct BagOptionArgs {
+  std::string storage = "mcap", compression = "none", images = "jpeg";
+  bag::ExportOptions parse() const;  // throws core::Error naming the option
+};
+// prefix starts each option's help (simulate: "with --bag: ").
+void add_bag_options(CLI::App& cmd, BagOptionArgs& args, const std::string& prefix);
+std::uintmax_t bag_bytes(const std::filesystem::path& out);  // a file, or a directory's files
 
 }  // namespace ctxmap::app
