@@ -50,7 +50,7 @@ inline std::string missing_tools() {
     if (!why.empty()) GTEST_SKIP() << why;                                 \
   } while (0)
 
-inline CommandResult ctxmap(const std::string& args) {
+inline CommandResult run_ctxmap(const std::string& args) {
   return run_command(std::string(CTXMAP_BINARY) + " " + args + " 2>&1");
 }
 
@@ -69,8 +69,8 @@ inline fs::path small_recording(const std::string& image_format) {
   std::ofstream(scene) << kSmallSceneYaml;
   const fs::path config = dir / ("sim_" + image_format + ".yaml");
   std::ofstream(config) << "simulate:\n  image_format: " << image_format << "\n";
-  const CommandResult r = ctxmap("simulate --scene " + quoted(scene) + " --config " +
-                                 quoted(config) + " --out " + quoted(rec) + " --force");
+  const CommandResult r = run_ctxmap("simulate --scene " + quoted(scene) + " --config " +
+                                     quoted(config) + " --out " + quoted(rec) + " --force");
   EXPECT_EQ(r.code, 0) << r.out;
   return rec;
 }

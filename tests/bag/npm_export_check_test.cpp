@@ -25,6 +25,10 @@ struct Variant {
   std::string storage, compression, images;  // ctxmap export-bag options
 };
 
+void PrintTo(const Variant& v, std::ostream* os) {
+  *os << v.storage << " " << v.compression << " " << v.images;
+}
+
 std::string variant_name(const testing::TestParamInfo<Variant>& info) {
   return info.param.storage + "_" + info.param.compression + "_" + info.param.images;
 }
@@ -287,9 +291,9 @@ TEST_P(NpmCheckExport, NpmReaderFindsEveryMessageOfTheRecording) {
   const fs::path rec_dir = small_recording("jpg");
   ctxmap::testing::TempDir tmp("npm-export");
   const fs::path bag = tmp / (v.storage == "mcap" ? "export.mcap" : "export_bag");
-  const auto e =
-      ctxmap("export-bag --recording " + quoted(rec_dir) + " --out " + quoted(bag) + " --storage " +
-             v.storage + " --compression " + v.compression + " --images " + v.images);
+  const auto e = run_ctxmap("export-bag --recording " + quoted(rec_dir) + " --out " + quoted(bag) +
+                            " --storage " + v.storage + " --compression " + v.compression +
+                            " --images " + v.images);
   ASSERT_EQ(e.code, 0) << e.out;
   const fs::path jsonl = tmp / "read.jsonl";
   const auto r = node_script("read_bag.mjs", quoted(bag), jsonl);
@@ -324,7 +328,7 @@ TEST_P(NpmCheckExport, NpmReaderFindsEveryMessageOfTheRecording) {
 
 // Both storages, all compressions each has, and both image encodings.
 INSTANTIATE_TEST_SUITE_P(
-    Bags, NpmCheckExport,
+    NpmCheck, NpmCheckExport,
     testing::Values(Variant{"mcap", "none", "jpeg"}, Variant{"mcap", "zstd", "jpeg"},
                     Variant{"mcap", "lz4", "jpeg"}, Variant{"sqlite3", "none", "jpeg"},
                     Variant{"sqlite3", "zstd", "jpeg"}, Variant{"mcap", "zstd", "raw"},

@@ -21,6 +21,10 @@ struct Variant {
   std::string image_format;                  // of the simulated recording: jpg or png
 };
 
+void PrintTo(const Variant& v, std::ostream* os) {
+  *os << v.storage << " " << v.compression << " " << v.images << " from " << v.image_format;
+}
+
 std::string variant_name(const testing::TestParamInfo<Variant>& info) {
   const Variant& v = info.param;
   return v.storage + "_" + v.compression + "_" + v.images + "_" + v.image_format;
@@ -126,9 +130,10 @@ void expect_same_ground_truth(const Recording& direct, const Recording& imported
       ASSERT_EQ(a.size(), b.size()) << "mask " << i;
       EXPECT_EQ(cv::countNonZero(a != b), 0) << "mask " << i;
     }
-    for (std::size_t k = 0; ga.has_beams && k < direct.calibration().lasers.size(); ++k)
-      if (!direct.frames()[i].scans[k].empty())
-        EXPECT_EQ(direct.load_gt_beams(i, k), imported.load_gt_beams(i, k)) << "beams " << i;
+    for (std::size_t k = 0; ga.has_beams && k < direct.calibration().lasers.size(); ++k) {
+      if (direct.frames()[i].scans[k].empty()) continue;
+      EXPECT_EQ(direct.load_gt_beams(i, k), imported.load_gt_beams(i, k)) << "beams " << i;
+    }
   }
 }
 
@@ -145,7 +150,7 @@ TEST_P(NpmCheckImport, ImportOfTheNpmWrittenBagEqualsTheRecording) {
                                        " --compression " + v.compression + " --images " + v.images);
   ASSERT_EQ(w.code, 0) << w.out;
   const fs::path out = tmp / "imported";
-  const auto r = ctxmap("import --bag " + quoted(bag) + " --out " + quoted(out));
+  const auto r = run_ctxmap("import --bag " + quoted(bag) + " --out " + quoted(out));
   ASSERT_EQ(r.code, 0) << r.out;
 
   const Recording direct = Recording::open(rec);
@@ -165,7 +170,7 @@ TEST_P(NpmCheckImport, ImportOfTheNpmWrittenBagEqualsTheRecording) {
 
 // Both storages, every compression each has (rosbag2 sqlite3 compresses per message with zstd
 // only), the JPEG files as CompressedImage, and PNG pixels as raw bgr8 Image.
-INSTANTIATE_TEST_SUITE_P(Bags, NpmCheckImport,
+INSTANTIATE_TEST_SUITE_P(NpmCheck, NpmCheckImport,
                          testing::Values(Variant{"mcap", "none", "jpeg", "jpg"},
                                          Variant{"mcap", "zstd", "jpeg", "jpg"},
                                          Variant{"mcap", "lz4", "jpeg", "jpg"},
