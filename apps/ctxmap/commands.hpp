@@ -28,5 +28,7 @@ struct BagOptionArgs {
 };
 void add_bag_options(CLI::App& cmd, BagOptionArgs& args);
 std::uintmax_t bag_bytes(const std::filesystem::path& out);  // a file, or a directory's files
+void register_bag(CLI::App& app);     // bag info
+void register_import(CLI::App& app);  // import --bag
 
 }  // namespace ctxmap::app
