@@ -28,7 +28,9 @@ TEST(Compression, EveryCodecRoundTrips) {
          {std::size_t{0}, std::size_t{1}, std::size_t{1000}, std::size_t{3} << 20}) {
       const Bytes in = sample(n);
       const Bytes packed = compress(c, in);
-      if (c != Compression::kNone && n > 1000) EXPECT_LT(packed.size(), in.size());
+      if (c != Compression::kNone && n > 1000) {
+        EXPECT_LT(packed.size(), in.size());
+      }
       EXPECT_EQ(decompress(c, packed, in.size()), in) << to_string(c) << " " << n;
     }
   }

@@ -182,8 +182,9 @@ TEST(McapReader, TruncatedAtEveryOffsetWarnsAndKeepsTheReadablePrefix) {
     EXPECT_EQ(r->summary().message_count, got.size()) << "cut at " << cut;
     previous = got.size();
     const std::string w = r->warnings().back();
-    if (w.find("truncated") != std::string::npos)
+    if (w.find("truncated") != std::string::npos) {
       EXPECT_NE(w.find(std::to_string(got.size()) + " messages read"), std::string::npos) << w;
+    }
   }
   EXPECT_EQ(previous, full.size());  // cut inside the summary: every message is still there
   write_bytes(dir / "tiny.mcap", std::span(file).first(5));

@@ -172,7 +172,9 @@ TEST(McapWriter, LayoutIsWhatIndexedReadersExpect) {
       EXPECT_EQ(c->message_encoding, "cdr");
       EXPECT_EQ(c->metadata.count("offered_qos_profiles"), 1u);
     }
-    if (const auto* s = std::get_if<Schema>(&rec)) EXPECT_EQ(s->encoding, "ros2msg");
+    if (const auto* s = std::get_if<Schema>(&rec)) {
+      EXPECT_EQ(s->encoding, "ros2msg");
+    }
     if (const auto* c = std::get_if<ChunkIndex>(&rec)) chunk_indexes.push_back(*c);
     if (const auto* s = std::get_if<SummaryOffset>(&rec)) offsets.push_back(*s);
   }

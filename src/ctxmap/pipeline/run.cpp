@@ -262,6 +262,14 @@ std::vector<StageReport> run_on_recording(const fs::path& recording_dir, const f
   return reports;
 }
 
+StageRunOptions base_options(const fs::path& out, const fs::path& recording_dir, bool quiet) {
+  StageRunOptions o;
+  o.run_dir = out;
+  o.recording_dir = recording_dir;
+  o.quiet = quiet;
+  return o;
+}
+
 double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
@@ -271,8 +279,8 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
 std::vector<StageReport> run_pipeline(const fs::path& recording_dir, const fs::path& out,
                                       const PipelineConfig& config, const RunOptions& options) {
   const auto start = std::chrono::steady_clock::now();
-  const auto reports =
-      run_on_recording(recording_dir, out, config, options, {out, recording_dir, options.quiet});
+  const auto reports = run_on_recording(recording_dir, out, config, options,
+                                        base_options(out, recording_dir, options.quiet));
   write_run_summary(recording_dir, out, reports, seconds_since(start));
   return reports;
 }
@@ -282,10 +290,10 @@ std::vector<StageReport> run_pipeline_on_bag(const fs::path& bag, const fs::path
                                              const RunOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   const fs::path recording_dir = out / kImportedRecordingDir;
-  StageRunOptions import_options{out, recording_dir, options.quiet};
+  StageRunOptions import_options = base_options(out, recording_dir, options.quiet);
   import_options.total = 7;  // import + the six stages over the recording, eval included
   auto reports = run_stages({import_stage(bag, out, config)}, import_options);
-  StageRunOptions stage_options{out, recording_dir, options.quiet};
+  StageRunOptions stage_options = base_options(out, recording_dir, options.quiet);
   stage_options.upstream = reports.back().fingerprint;
   stage_options.first_number = 2;
   auto rest = run_on_recording(recording_dir, out, config, options, stage_options);
