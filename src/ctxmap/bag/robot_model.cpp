@@ -139,6 +139,15 @@ void laser_geometry(const LaserScan& first, const std::string& topic,
   spec.angle_increment = std::abs(inc);
   spec.angle_min = std::min(a_first, a_last);
   spec.angle_max = spec.angle_min + static_cast<double>(n - 1) * spec.angle_increment;
+  // The driver's own angle_max (its decimal) when it agrees with the beam count, so a bag
+  // round trip keeps the calibration's numbers; the value derived from the count otherwise.
+  const double stated_max = std::max(s * amin, s * decimal(first.angle_max));
+  if (std::isfinite(stated_max) &&
+      std::min(s * amin, s * decimal(first.angle_max)) == spec.angle_min) {
+    core::LaserSpec stated = spec;
+    stated.angle_max = stated_max;
+    if (stated.beam_count() == static_cast<int>(n)) spec.angle_max = stated_max;
+  }
   spec.range_min = decimal(first.range_min);
   spec.range_max = decimal(first.range_max);
   spec.extrinsics = core::XyzRpy::from_iso3(upright);
