@@ -20,9 +20,12 @@ TEST(BagInfo, ListsTopicsAndWhatAnImportWouldUse) {
   EXPECT_NE(text.find("Start:             2023-11-14T22:13:20.000000000Z (1700000000.000000000)"),
             std::string::npos)
       << text;
+  EXPECT_NE(text.find("End:               2023-11-14T22:13:21.000000000Z (1700000001.000000000)"),
+            std::string::npos)
+      << text;
   EXPECT_NE(text.find("Messages:          12"), std::string::npos);
   EXPECT_NE(text.find("Topic: /front/scan | Type: sensor_msgs/msg/LaserScan | Count: 11 | Rate: "
-                      "11.00 Hz"),
+                      "10.00 Hz"),
             std::string::npos)
       << text;
   EXPECT_NE(text.find("ctxmap would use:"), std::string::npos);
@@ -30,6 +33,15 @@ TEST(BagInfo, ListsTopicsAndWhatAnImportWouldUse) {
   EXPECT_NE(text.find("odometry: /odom"), std::string::npos);
   EXPECT_NE(text.find("skipped /rosout"), std::string::npos);
   EXPECT_NE(text.find("Warning: a warning"), std::string::npos);
+}
+
+TEST(BagInfo, StampsPrintWithAllNineDecimals) {
+  // 1700000093.7 s is not a double: printed from one it would end in ...700000048.
+  testing::FakeBag bag;
+  bag.add("/odom", 1'700'000'000'000'000'000, Odometry{});
+  bag.add("/odom", 1'700'000'093'700'000'000, Odometry{});
+  const std::string text = bag_info_text(bag.summary(), {}, {});
+  EXPECT_NE(text.find("(1700000093.700000000)"), std::string::npos) << text;
 }
 
 TEST(BagInfo, SaysWhatStopsAnImport) {

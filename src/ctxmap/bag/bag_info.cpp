@@ -9,6 +9,18 @@
 
 namespace ctxmap::bag {
 
+namespace {
+
+// Seconds with all nine decimals, from the integer: a double has only ~16 digits.
+std::string exact_seconds(std::int64_t ns) {
+  std::int64_t sec = ns / 1'000'000'000;
+  std::int64_t frac = ns % 1'000'000'000;
+  if (frac < 0) frac += 1'000'000'000, --sec;
+  return fmt::format("{}.{:09}", sec, frac);
+}
+
+}  // namespace
+
 std::string iso_time(std::int64_t ns) {
   std::int64_t sec = ns / 1'000'000'000;
   std::int64_t frac = ns % 1'000'000'000;
@@ -45,12 +57,17 @@ std::string bag_info_text(const BagSummary& bag, const std::vector<std::string>&
   s += fmt::format("Storage id:        {}{}\n", to_string(bag.storage),
                    bag.indexed ? "" : " (no index: counts from a sequential scan)");
   s += fmt::format("Duration:          {:.3f} s\n", duration);
-  s += fmt::format("Start:             {} ({:.9f})\n", iso_time(bag.start_ns), bag.start_ns * 1e-9);
-  s += fmt::format("End:               {} ({:.9f})\n", iso_time(bag.end_ns), bag.end_ns * 1e-9);
+  s += fmt::format("Start:             {} ({})\n", iso_time(bag.start_ns),
+                   exact_seconds(bag.start_ns));
+  s += fmt::format("End:               {} ({})\n", iso_time(bag.end_ns), exact_seconds(bag.end_ns));
   s += fmt::format("Messages:          {}\n", bag.message_count);
   s += "Topic information:\n";
   for (const auto& t : bag.topics) {
-    const double rate = duration > 0 ? static_cast<double>(t.message_count) / duration : 0.0;
+    // n messages over the bag's span are n - 1 intervals: a 10 Hz laser over the whole bag
+    // shows 10.00 Hz. (The span is the bag's, so a topic that starts late shows a lower rate.)
+    const double rate = duration > 0 && t.message_count > 1
+                            ? static_cast<double>(t.message_count - 1) / duration
+                            : 0.0;
     s += fmt::format(
         "  Topic: {} | Type: {} | Count: {} | Rate: {:.2f} Hz | Size: {} | Serialization "
         "Format: {}\n",
