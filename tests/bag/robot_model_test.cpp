@@ -64,6 +64,27 @@ TEST(RobotModel, UpsideDownLaserSeesTheWallWhereItIs) {
   }
 }
 
+TEST(RobotModel, Float32AnglesComeBackAsTheDriversDoubles) {
+  // A SICK-like laser: 0.5 deg steps from -135 deg, computed in double, sent as float32.
+  const double inc = 0.5 * (M_PI / 180.0);
+  const double amin = -135.0 * (M_PI / 180.0);
+  LaserScan s = scan(static_cast<float>(amin), static_cast<float>(inc), 541, "l");
+  s.angle_max = static_cast<float>(-amin);
+  core::LaserSpec spec;
+  LaserConversion conv;
+  laser_geometry(s, "/l/scan", core::Iso3::Identity(), spec, conv);
+  EXPECT_EQ(spec.angle_increment, inc);
+  EXPECT_EQ(spec.angle_min, amin);
+  EXPECT_EQ(spec.angle_max, -amin);
+  EXPECT_EQ(spec.beam_count(), 541);
+  // No short decimal of a degree rounds to this float: its shortest decimal in radians is kept.
+  const float odd = 0.0123456f;
+  s = scan(-0.5f, odd, 11, "l");
+  laser_geometry(s, "/l/scan", core::Iso3::Identity(), spec, conv);
+  EXPECT_EQ(static_cast<float>(spec.angle_increment), odd);
+  EXPECT_EQ(spec.angle_increment, 0.0123456);
+}
+
 TEST(RobotModel, NegativeIncrementReversesBeams) {
   const std::size_t n = 5;
   LaserScan s = scan(0.5f, -0.25f, n, "l");

@@ -324,10 +324,15 @@ io::RecordingInfo Importer::recording_info(const fs::path& out) const {
   const std::int64_t half = half_median_period_ns(primary_stamps_);
   info.laser_rate_hz = half > 0 ? 0.5e9 / static_cast<double>(half) : 0.0;
   if (sel_.image && sum_.end_ns > sum_.start_ns)
-    info.camera_rate_hz = static_cast<double>(sum_.topics[*sel_.image].message_count) /
-                          (static_cast<double>(sum_.end_ns - sum_.start_ns) * 1e-9);
+    info.camera_rate_hz =
+        static_cast<double>(std::max<std::uint64_t>(sum_.topics[*sel_.image].message_count, 1) -
+                            1) /
+        (static_cast<double>(sum_.end_ns - sum_.start_ns) * 1e-9);
   info.scan_format = "binary";
-  info.image_format = "png";  // raw images are stored lossless
+  // Informational (readers go by each file's content): compressed images are kept as they came,
+  // nearly always JPEG; raw images are stored lossless.
+  info.image_format =
+      sel_.image && is_type<CompressedImage>(sum_.topics[*sel_.image].type) ? "jpg" : "png";
   return info;
 }
 

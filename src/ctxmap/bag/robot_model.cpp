@@ -54,6 +54,29 @@ double decimal(float f) {
   return std::strtod(buf, nullptr);
 }
 
+// LaserScan angles are float32 roundings of what the driver computed in double, nearly always a
+// whole number of degrees or a short decimal of one (0.25, 0.5, 135, 0.3333?). The double with
+// the fewest decimals in degrees that rounds to the same float32 recovers that value; with none
+// within four decimals, the shortest decimal in radians. Either lies within the float's own
+// rounding interval, so nothing the bag states is contradicted, and a recording exported as a
+// bag imports with its calibration's angles again.
+// -0 (an atan2 of a tiny negative) reads as 0 but prints as "-0" in recording.yaml.
+core::XyzRpy extrinsic_of(const Eigen::Isometry3d& pose) {
+  core::XyzRpy e = core::XyzRpy::from_iso3(pose);
+  for (double* v : {&e.x, &e.y, &e.z, &e.roll, &e.pitch, &e.yaw}) *v += 0.0;
+  return e;
+}
+
+double laser_angle(float f) {
+  const double degrees = static_cast<double>(f) * 180.0 / M_PI;
+  double scale = 1.0;
+  for (int decimals = 0; decimals <= 4; ++decimals, scale *= 10.0) {
+    const double d = std::round(degrees * scale) / scale * (M_PI / 180.0);
+    if (static_cast<float>(d) == f) return d;
+  }
+  return decimal(f);
+}
+
 core::CameraModel camera_from_config(const ImportCamera& c) {
   core::CameraModel m;
   m.width = c.width;
@@ -98,7 +121,7 @@ void build_camera(const CameraInput& cam, const TransformTree& tree, const Impor
   // ROS camera frames are optical (z forward, x right, y down); ours is the body frame.
   const Eigen::Isometry3d base_from_optical = base_from(frame, what, tree, c, model.notes);
   const Eigen::Isometry3d base_from_body = base_from_optical * core::body_from_optical().inverse();
-  cal.base_to_camera = core::XyzRpy::from_iso3(base_from_body);
+  cal.base_to_camera = extrinsic_of(base_from_body);
   // "camera_optical_frame" -> "camera": the name of the camera, not of its optical frame.
   std::string name = frame.empty() ? "camera" : frame;
   const std::string suffix = "_optical_frame";
@@ -113,7 +136,7 @@ void laser_geometry(const LaserScan& first, const std::string& topic,
                     const Eigen::Isometry3d& base_from_laser, core::LaserSpec& spec,
                     LaserConversion& conv) {
   const std::size_t n = first.ranges.size();
-  const double inc = decimal(first.angle_increment);
+  const double inc = laser_angle(first.angle_increment);
   if (n == 0) throw core::Error(fmt::format("laser {}: the first scan has no ranges", topic));
   if (!std::isfinite(inc) || inc == 0.0 || !std::isfinite(first.angle_min))
     throw core::Error(fmt::format("laser {}: angle_increment {} / angle_min {} is not usable",
@@ -132,7 +155,7 @@ void laser_geometry(const LaserScan& first, const std::string& topic,
   conv.flipped = base_from_laser.linear().col(2).z() < 0.0;
   const double s = conv.flipped ? -1.0 : 1.0;
   if (conv.flipped) upright = base_from_laser * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX());
-  const double amin = decimal(first.angle_min);
+  const double amin = laser_angle(first.angle_min);
   const double a_first = s * amin;
   const double a_last = s * (amin + static_cast<double>(n - 1) * inc);
   conv.reverse = s * inc < 0.0;
@@ -141,16 +164,16 @@ void laser_geometry(const LaserScan& first, const std::string& topic,
   spec.angle_max = spec.angle_min + static_cast<double>(n - 1) * spec.angle_increment;
   // The driver's own angle_max (its decimal) when it agrees with the beam count, so a bag
   // round trip keeps the calibration's numbers; the value derived from the count otherwise.
-  const double stated_max = std::max(s * amin, s * decimal(first.angle_max));
+  const double stated_max = std::max(s * amin, s * laser_angle(first.angle_max));
   if (std::isfinite(stated_max) &&
-      std::min(s * amin, s * decimal(first.angle_max)) == spec.angle_min) {
+      std::min(s * amin, s * laser_angle(first.angle_max)) == spec.angle_min) {
     core::LaserSpec stated = spec;
     stated.angle_max = stated_max;
     if (stated.beam_count() == static_cast<int>(n)) spec.angle_max = stated_max;
   }
   spec.range_min = decimal(first.range_min);
   spec.range_max = decimal(first.range_max);
-  spec.extrinsics = core::XyzRpy::from_iso3(upright);
+  spec.extrinsics = extrinsic_of(upright);
   if (spec.beam_count() != static_cast<int>(n))
     throw core::Error(fmt::format("laser {}: {} ranges do not fit angle_increment {}", topic, n,
                                   first.angle_increment));
