@@ -52,7 +52,7 @@ void register_export_bag(CLI::App& app) {
       "export-bag",
       "Write a recording as a ROS 2 bag (MCAP or sqlite3) for Foxglove, RViz and ros2 bag play:\n"
       "/tf_static, /tf, /odom, /<laser>/scan, camera images and /camera/camera_info, and ground\n"
-      "truth on /ground_truth/* (docs/export-bag.md)");
+      "truth on /ground_truth/* (docs/ros2.md, Export)");
   cmd->add_option("--recording", args->recording, "recording directory")->required();
   cmd->add_option("--out", args->out, "bag to create: a .mcap file, or a directory for sqlite3")
       ->required();

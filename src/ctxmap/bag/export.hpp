@@ -1,7 +1,7 @@
 #pragma once
 // `ctxmap export-bag`: a ctxmap recording (docs/recording-format.md) as a ROS 2 bag that
 // Foxglove, RViz and `ros2 bag play` replay. Topic and frame names are those of conventions.hpp;
-// what each topic holds is listed in docs/export-bag.md.
+// what each topic holds is listed in docs/ros2.md, Export.
 #include <cstddef>
 #include <filesystem>
 #include <string>
