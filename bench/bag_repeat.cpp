@@ -3,7 +3,11 @@
 // each time; the latched /tf_static and ground-truth strings once. The robot jumps back to its
 // start at each repetition, which the importer takes as any odometry.
 //
-//   bench/bag_repeat BAG OUT.mcap N
+// With JITTER_S, the images (with their CameraInfo and masks) and every laser but the first move
+// by a deterministic offset in [-JITTER_S, JITTER_S], the same for all messages of one stamp:
+// sensors that are not triggered together, for the sensitivity of the import's tolerances.
+//
+//   bench/bag_repeat BAG OUT.mcap N [JITTER_S]
 #include <fmt/format.h>
 
 #include <iostream>
@@ -17,6 +21,13 @@
 namespace bag = ctxmap::bag;
 
 namespace {
+
+// A fixed pseudo-random offset per original stamp, in [-jitter_ns, jitter_ns].
+std::int64_t jitter_of(std::int64_t stamp_ns, std::int64_t jitter_ns) {
+  if (jitter_ns == 0) return 0;
+  const auto h = static_cast<std::uint64_t>(stamp_ns / 1'000'000) * 2654435761u;
+  return static_cast<std::int64_t>(h % 2001) * jitter_ns / 1000 - jitter_ns;
+}
 
 template <class T>
 std::vector<std::uint8_t> shifted(std::span<const std::uint8_t> payload, std::int64_t dt) {
@@ -44,13 +55,15 @@ std::vector<std::uint8_t> shift(const std::string& type, std::span<const std::ui
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 4) {
-    std::cerr << "usage: bag_repeat BAG OUT.mcap N\n";
+  if (argc != 4 && argc != 5) {
+    std::cerr << "usage: bag_repeat BAG OUT.mcap N [JITTER_S]\n";
     return 2;
   }
   try {
     const auto in = bag::open_bag(argv[1]);
     const int n = std::stoi(argv[3]);
+    const auto jitter_ns = static_cast<std::int64_t>(argc == 5 ? std::stod(argv[4]) * 1e9 : 0.0);
+    std::string first_laser;
     const auto& sum = in->summary();
     bag::WriterOptions options;
     options.compression = bag::Compression::kZstd;
@@ -64,12 +77,23 @@ int main(int argc, char** argv) {
       const std::int64_t dt = k * span;
       in->read({}, [&](const bag::MessageView& m) {
         const auto& topic = sum.topics[m.topic];
+        const bool laser = bag::is_type<bag::LaserScan>(topic.type) &&
+                           topic.name.find("/ground_truth/") == std::string::npos;
+        // "/front/scan" -> "/front/": also matches its "/ground_truth/front/beam_ids".
+        if (laser && first_laser.empty())
+          first_laser = topic.name.substr(0, topic.name.rfind('/') + 1);
+        const bool camera = bag::is_type<bag::Image>(topic.type) ||
+                            bag::is_type<bag::CompressedImage>(topic.type) ||
+                            bag::is_type<bag::CameraInfo>(topic.type);
+        const bool moves = camera || (bag::is_type<bag::LaserScan>(topic.type) &&
+                                      topic.name.find(first_laser) == std::string::npos);
+        const std::int64_t j = moves ? jitter_of(m.log_time_ns, jitter_ns) : 0;
         const bool once =
             bag::is_type<bag::StringMessage>(topic.type) || topic.name == "/tf_static";
         if (once) {
           if (k == 0) out->write(ids[m.topic], m.log_time_ns, m.data);
         } else {
-          out->write(ids[m.topic], m.log_time_ns + dt, shift(topic.type, m.data, dt));
+          out->write(ids[m.topic], m.log_time_ns + dt + j, shift(topic.type, m.data, dt + j));
         }
         return true;
       });
