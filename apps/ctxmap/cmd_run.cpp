@@ -13,12 +13,15 @@
 
 namespace ctxmap::app {
 
-void register_run(CLI::App& app) {
-  struct Args {
-    std::string recording, bag, out, config, gt;
-    bool oracle_poses = false, oracle_fusion = false;
-    std::vector<std::string> backends;
-  };
+namespace {
+
+struct Args {
+  std::string recording, bag, out, config, gt;
+  bool oracle_poses = false, oracle_fusion = false;
+  std::vector<std::string> backends;
+};
+
+void register_run_command(CLI::App& app) {
   auto args = std::make_shared<Args>();
   auto* run = app.add_subcommand(
       "run",
@@ -61,7 +64,9 @@ void register_run(CLI::App& app) {
                         "retry what failed",
                         r.name, r.incomplete));
   });
+}
 
+void register_eval_and_study(CLI::App& app) {
   auto eargs = std::make_shared<Args>();
   auto* eval = app.add_subcommand(
       "eval", "Evaluate a run's semantic map against a recording's ground truth");
@@ -93,6 +98,13 @@ void register_run(CLI::App& app) {
     std::cout << result.markdown
               << fmt::format("\nstudy: wrote {0}/study.md, {0}/table2.csv\n", sargs->out);
   });
+}
+
+}  // namespace
+
+void register_run(CLI::App& app) {
+  register_run_command(app);
+  register_eval_and_study(app);
 }
 
 }  // namespace ctxmap::app
