@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "ctxmap/bag/export.hpp"
+#include "ctxmap/core/error.hpp"
 #include "ctxmap/io/atomic_write.hpp"
 #include "ctxmap/io/recording.hpp"
 #include "ctxmap/pipeline/import_stage.hpp"
@@ -55,7 +56,17 @@ TEST(RunOnBag, WithoutGroundTruthEveryStageButEvalRunsThenResumes) {
   const fs::path out = tmp / "run";
   PipelineConfig config;
   config.importer.ground_truth = false;  // as a real robot's bag: no /ground_truth topics used
-  // Without ground truth the oracle cannot answer: a VLM (the loopback fake) does.
+  // Without ground truth the oracle cannot answer, which the run says before any stage after
+  // the import works for nothing.
+  try {
+    run_pipeline_on_bag(bag, out, config, quiet());
+    ADD_FAILURE() << "the oracle backend ran without ground truth";
+  } catch (const core::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("reasoning.backend.backend"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_FALSE(fs::exists(out / "poses.csv"));
+  // A VLM (the loopback fake) answers instead.
   reasoning::testing::FakeVlmServer vlm;
   for (int k = 0; k < 200; ++k)
     vlm.push({.body = R"({"object_class": "pallet", "movability": "movable",)"
@@ -64,8 +75,10 @@ TEST(RunOnBag, WithoutGroundTruthEveryStageButEvalRunsThenResumes) {
   config.reasoning.backend.model = "gpt-test";
   config.reasoning.backend.base_url = vlm.openai_base_url();
   const auto first = run_pipeline_on_bag(bag, out, config, quiet());
+  // The import is done already (the failed run did it).
   EXPECT_EQ(redone(first),
-            (std::vector<std::string>{"import", "slam", "segment", "cluster", "reason", "fuse"}));
+            (std::vector<std::string>{"slam", "segment", "cluster", "reason", "fuse"}));
+  EXPECT_EQ(first.front().name, "import");
   ASSERT_EQ(first.back().name, "eval");
   EXPECT_TRUE(first.back().skipped);
   EXPECT_NE(first.back().summary.at("skipped").get<std::string>().find("no ground truth"),

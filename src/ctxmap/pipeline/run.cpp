@@ -254,6 +254,12 @@ std::vector<StageReport> run_on_recording(const fs::path& recording_dir, const f
   if (options.oracle_poses && !has_gt)
     throw core::Error("oracle poses need a recording with ground truth",
                       {recording_dir.string(), 0, ""});
+  // Said before SLAM and segmentation spend their minutes, not when the reason stage starts.
+  if (config.reasoning.backend.backend == "oracle" && !rec.ground_truth())
+    throw core::Error(
+        "the oracle VLM backend answers from ground truth, which this recording has none of: "
+        "set reasoning.backend.backend to openai or gemini (docs/reasoning.md)",
+        {recording_dir.string(), 0, "reasoning.backend.backend"});
   const auto stages = pipeline_stages(rec, out, config, options);
   // eval is numbered whether it runs or not.
   stage_options.total = stage_options.first_number - 1 + stages.size() + (has_gt ? 0 : 1);
