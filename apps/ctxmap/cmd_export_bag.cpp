@@ -33,11 +33,8 @@ bag::ExportOptions BagOptionArgs::parse() const {
 }
 
 std::uintmax_t bag_bytes(const std::filesystem::path& out) {
-  std::error_code ec;
-  if (!std::filesystem::is_directory(out, ec)) return std::filesystem::file_size(out, ec);
   std::uintmax_t total = 0;
-  for (const auto& e : std::filesystem::recursive_directory_iterator(out, ec))
-    if (e.is_regular_file(ec)) total += e.file_size(ec);
+  for (const auto& f : bag::bag_files(out)) total += std::filesystem::file_size(f);
   return total;
 }
 

@@ -15,6 +15,7 @@
 #include "ctxmap/bag/transform_tree.hpp"
 #include "ctxmap/core/error.hpp"
 #include "ctxmap/core/rng.hpp"
+#include "ctxmap/io/atomic_write.hpp"
 #include "ctxmap/io/recording.hpp"
 #include "io/mutation.hpp"
 #include "run_command.hpp"
@@ -34,11 +35,6 @@ T decode(std::span<const std::uint8_t> payload) {
   T out;
   ros1::decode(payload.data(), payload.size(), out);
   return out;
-}
-
-std::string read_file(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), {}};
 }
 
 // One simulated recording and the bags the writer makes of it, shared by the suite.
@@ -217,7 +213,7 @@ TEST_F(Ros1Bag, CompressedImagesKeepTheirBytesAndCameraInfoTheCalibration) {
   const core::CameraModel& cam = rec.calibration().camera;
   for (std::size_t i = 0; i < images.size(); ++i) {
     const auto& frame = rec.frames()[with_image[i]];
-    const std::string bytes = read_file(rec.dir() / frame.image);
+    const std::string bytes = io::read_file(rec.dir() / frame.image);
     EXPECT_EQ(images[i].format, "jpeg");
     EXPECT_EQ(images[i].header.stamp_ns, frame.stamp_ns);
     EXPECT_EQ(images[i].header.frame_id, conventions::kCameraOpticalFrame);
@@ -298,7 +294,7 @@ void expect_one_line_error(const fs::path& file) {
 }
 
 TEST_F(Ros1Bag, TruncatedOrForeignFilesAreOneLineErrors) {
-  const std::string bytes = read_file(path("plain.bag"));
+  const std::string bytes = io::read_file(path("plain.bag"));
   for (const double keep : {0.0, 0.001, 0.1, 0.5, 0.9, 0.999}) {
     const fs::path cut = path("cut.bag");
     std::ofstream(cut, std::ios::binary)
@@ -315,7 +311,7 @@ TEST_F(Ros1Bag, TruncatedOrForeignFilesAreOneLineErrors) {
 // Bounded fuzz of the whole reader (librosbag, then ros1::decode of every message): mutated bags
 // give core::Error or read, never a crash or another exception.
 TEST_F(Ros1Bag, MutatedBagsGiveErrorsNotCrashes) {
-  const std::string bytes = read_file(path("plain.bag"));
+  const std::string bytes = io::read_file(path("plain.bag"));
   core::Rng rng(13, 2);
   int errors = 0;
   for (int i = 0; i < 100; ++i) {

@@ -16,6 +16,7 @@
 #include "ctxmap/sim/scene.hpp"
 #include "demo_recording.hpp"
 #include "reasoning/fake_vlm_server.hpp"
+#include "redone.hpp"
 #include "small_scene.hpp"
 #include "temp_dir.hpp"
 
@@ -23,13 +24,6 @@ namespace ctxmap::pipeline {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::vector<std::string> redone(const std::vector<StageReport>& reports) {
-  std::vector<std::string> out;
-  for (const auto& r : reports)
-    if (!r.skipped) out.push_back(r.name);
-  return out;
-}
 
 RunOptions quiet() {
   RunOptions o;

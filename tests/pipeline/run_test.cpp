@@ -10,19 +10,13 @@
 
 #include "ctxmap/io/atomic_write.hpp"
 #include "demo_recording.hpp"
+#include "redone.hpp"
 #include "temp_dir.hpp"
 
 namespace ctxmap::pipeline {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::vector<std::string> redone(const std::vector<StageReport>& reports) {
-  std::vector<std::string> out;
-  for (const auto& r : reports)
-    if (!r.skipped) out.push_back(r.name);
-  return out;
-}
 
 TEST(RunPipeline, AllStagesThenResumeRules) {
   ctxmap::testing::TempDir tmp("run");

@@ -24,6 +24,7 @@
 #include "ctxmap/pipeline/run.hpp"
 #include "demo_recording.hpp"
 #include "reasoning/fake_vlm_server.hpp"
+#include "redone.hpp"
 #include "temp_dir.hpp"
 
 namespace ctxmap::pipeline {
@@ -33,13 +34,6 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 const std::vector<std::string> kStages = {"slam", "segment", "cluster", "reason", "fuse", "eval"};
-
-std::vector<std::string> redone(const std::vector<StageReport>& reports) {
-  std::vector<std::string> out;
-  for (const auto& r : reports)
-    if (!r.skipped) out.push_back(r.name);
-  return out;
-}
 
 // The stages from `first` to the end.
 std::vector<std::string> from(const std::string& first) {

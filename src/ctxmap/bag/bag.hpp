@@ -76,6 +76,10 @@ class BagReader {
 // header). Throws core::Error naming the path for anything else.
 std::unique_ptr<BagReader> open_bag(const std::filesystem::path& path);
 
+// The files a bag consists of, absolute and sorted: the file itself, or every file below a
+// rosbag2 directory. Throws core::Error naming the path when it is neither.
+std::vector<std::filesystem::path> bag_files(const std::filesystem::path& path);
+
 struct WriterOptions {
   Storage storage = Storage::kMcap;  // kMcap or kSqlite3 (ROS 1 bags are only read)
   Compression compression = Compression::kNone;

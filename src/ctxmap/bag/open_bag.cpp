@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <array>
 #include <cstring>
 #include <fstream>
@@ -48,6 +49,21 @@ std::unique_ptr<BagReader> open_bag(const fs::path& path) {
       "not a bag: neither MCAP, a ROS 1 bag (#ROSBAG V2.0), a rosbag2 .db3 (SQLite) nor a "
       "rosbag2 directory",
       {path.string(), 0, ""});
+}
+
+std::vector<fs::path> bag_files(const fs::path& bag) {
+  std::error_code ec;
+  if (!fs::is_directory(bag, ec)) {
+    if (!fs::is_regular_file(bag, ec))
+      throw core::Error("no such bag (expected a file or a rosbag2 directory)",
+                        {bag.string(), 0, ""});
+    return {fs::absolute(bag)};
+  }
+  std::vector<fs::path> files;
+  for (const auto& entry : fs::recursive_directory_iterator(bag))
+    if (entry.is_regular_file()) files.push_back(fs::absolute(entry.path()));
+  std::sort(files.begin(), files.end());
+  return files;
 }
 
 std::unique_ptr<BagWriter> create_bag(const fs::path& out, const WriterOptions& options,

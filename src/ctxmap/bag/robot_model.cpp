@@ -60,13 +60,6 @@ double decimal(float f) {
 // within four decimals, the shortest decimal in radians. Either lies within the float's own
 // rounding interval, so nothing the bag states is contradicted, and a recording exported as a
 // bag imports with its calibration's angles again.
-// -0 (an atan2 of a tiny negative) reads as 0 but prints as "-0" in recording.yaml.
-core::XyzRpy extrinsic_of(const Eigen::Isometry3d& pose) {
-  core::XyzRpy e = core::XyzRpy::from_iso3(pose);
-  for (double* v : {&e.x, &e.y, &e.z, &e.roll, &e.pitch, &e.yaw}) *v += 0.0;
-  return e;
-}
-
 double laser_angle(float f) {
   const double degrees = static_cast<double>(f) * 180.0 / M_PI;
   double scale = 1.0;
@@ -121,7 +114,7 @@ void build_camera(const CameraInput& cam, const TransformTree& tree, const Impor
   // ROS camera frames are optical (z forward, x right, y down); ours is the body frame.
   const Eigen::Isometry3d base_from_optical = base_from(frame, what, tree, c, model.notes);
   const Eigen::Isometry3d base_from_body = base_from_optical * core::body_from_optical().inverse();
-  cal.base_to_camera = extrinsic_of(base_from_body);
+  cal.base_to_camera = core::XyzRpy::from_iso3(base_from_body);
   // "camera_optical_frame" -> "camera": the name of the camera, not of its optical frame.
   std::string name = frame.empty() ? "camera" : frame;
   const std::string suffix = "_optical_frame";
@@ -173,7 +166,7 @@ void laser_geometry(const LaserScan& first, const std::string& topic,
   }
   spec.range_min = decimal(first.range_min);
   spec.range_max = decimal(first.range_max);
-  spec.extrinsics = extrinsic_of(upright);
+  spec.extrinsics = core::XyzRpy::from_iso3(upright);
   if (spec.beam_count() != static_cast<int>(n))
     throw core::Error(fmt::format("laser {}: {} ranges do not fit angle_increment {}", topic, n,
                                   first.angle_increment));
@@ -208,10 +201,10 @@ core::CameraModel camera_from_info(const CameraInfo& info, const std::string& to
     const std::size_t known = model == "plumb_bob" ? 5 : 8;
     for (std::size_t i = known; i < d.size(); ++i)
       if (d[i] != 0.0)
-        throw core::Error(fmt::format(
-            "CameraInfo {}: distortion '{}' with D[{}] = {} (the camera model reads {} "
-            "coefficients: k1, k2, p1, p2, k3{})",
-            topic, model, i, d[i], known, known == 8 ? ", k4, k5, k6" : ""));
+        throw core::Error(
+            fmt::format("CameraInfo {}: distortion '{}' with D[{}] = {} (the camera model reads {} "
+                        "coefficients: k1, k2, p1, p2, k3{})",
+                        topic, model, i, d[i], known, known == 8 ? ", k4, k5, k6" : ""));
     m.distortion = {coef(0), coef(1), coef(2), coef(3), coef(4)};
     if (known == 8) {
       m.distortion.k4 = coef(5);

@@ -76,6 +76,8 @@ XyzRpy XyzRpy::from_iso3(const Iso3& t) {
   out.roll = std::hypot(r(2, 1), r(2, 2)) < 1e-12 ? 0.0 : std::atan2(r(2, 1), r(2, 2));
   const Eigen::Matrix3d rz = r * rotation_rpy(out.roll, out.pitch, 0.0).transpose();
   out.yaw = std::atan2(rz(1, 0), rz(0, 0));
+  // An atan2 of a tiny negative is -0: the same angle, but written "-0" in recording.yaml.
+  for (double* v : {&out.x, &out.y, &out.z, &out.roll, &out.pitch, &out.yaw}) *v += 0.0;
   return out;
 }
 

@@ -1,7 +1,5 @@
 #include "ctxmap/pipeline/import_stage.hpp"
 
-#include <algorithm>
-
 #include "ctxmap/bag/bag.hpp"
 #include "ctxmap/bag/import.hpp"
 #include "ctxmap/core/error.hpp"
@@ -19,21 +17,6 @@ ImportStageSummary run_import_stage(const fs::path& bag_path, const bag::ImportC
   ImportStageSummary summary{report.json()};
   io::write_file_atomic(run / kImportReportFile, summary.report.dump(2) + "\n");
   return summary;
-}
-
-std::vector<fs::path> bag_files(const fs::path& bag) {
-  std::error_code ec;
-  if (!fs::is_directory(bag, ec)) {
-    if (!fs::is_regular_file(bag, ec))
-      throw core::Error("no such bag (expected a file or a rosbag2 directory)",
-                        {bag.string(), 0, ""});
-    return {fs::absolute(bag)};
-  }
-  std::vector<fs::path> files;
-  for (const auto& entry : fs::recursive_directory_iterator(bag))
-    if (entry.is_regular_file()) files.push_back(fs::absolute(entry.path()));
-  std::sort(files.begin(), files.end());
-  return files;
 }
 
 }  // namespace ctxmap::pipeline

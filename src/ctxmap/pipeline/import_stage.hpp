@@ -23,8 +23,4 @@ ImportStageSummary run_import_stage(const std::filesystem::path& bag,
                                     const bag::ImportConfig& config,
                                     const std::filesystem::path& run);
 
-// The files a bag consists of (a file, or every file of a rosbag2 directory), absolute: what the
-// import stage hashes to know whether the bag changed.
-std::vector<std::filesystem::path> bag_files(const std::filesystem::path& bag);
-
 }  // namespace ctxmap::pipeline

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <iostream>
 
+#include "ctxmap/bag/bag.hpp"
 #include "ctxmap/core/error.hpp"
 #include "ctxmap/io/atomic_write.hpp"
 #include "ctxmap/io/recording.hpp"
@@ -223,7 +224,7 @@ namespace {
 Stage import_stage(const fs::path& bag, const fs::path& out, const PipelineConfig& config) {
   Stage s{"import", {}, {kImportReportFile}, {kImportedRecordingDir}, {}};
   s.inputs.config = section_yaml("import", config.importer);
-  s.inputs.resources = bag_files(bag);
+  s.inputs.resources = bag::bag_files(bag);  // what tells whether the bag changed
   s.run = [bag, out, &config] {
     const json report = run_import_stage(bag, config.importer, out).report;
     return StageOutcome{{{"frames", report.value("frames", json())},
