@@ -72,12 +72,12 @@ void register_eval_and_study(CLI::App& app) {
       "eval", "Evaluate a run's semantic map against a recording's ground truth");
   eval->add_option("--run", eargs->out, "run directory (semantic_map.csv, poses.csv)")->required();
   eval->add_option("--gt", eargs->gt, "recording with ground truth")->required();
-  eval->add_option("--config", eargs->config, "pipeline configuration (section eval)");
+  eval->add_option("--config", eargs->config, "pipeline configuration (sections eval and map)");
   eval->callback([eargs] {
     const pipeline::PipelineConfig config =
         eargs->config.empty() ? pipeline::PipelineConfig{} : pipeline::load_config(eargs->config);
     const io::Recording rec = io::Recording::open(eargs->gt);
-    pipeline::run_eval_stage(rec, config.eval, eargs->out);
+    pipeline::run_eval_stage(rec, config.eval, config.map, eargs->out);
     std::cout << io::read_file(std::filesystem::path(eargs->out) / "metrics.md");
   });
 

@@ -16,6 +16,7 @@ void register_check(CLI::App& app);
 void register_overview(CLI::App& app);
 void register_slam(CLI::App& app);
 void register_trajectory_eval(CLI::App& app);
+void register_completeness(CLI::App& app);
 void register_perception(CLI::App& app);
 void register_reason(CLI::App& app);
 void register_run(CLI::App& app);

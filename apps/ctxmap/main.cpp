@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   ctxmap::app::register_overview(app);
   ctxmap::app::register_slam(app);
   ctxmap::app::register_trajectory_eval(app);
+  ctxmap::app::register_completeness(app);
   ctxmap::app::register_perception(app);
   ctxmap::app::register_reason(app);
   ctxmap::app::register_run(app);

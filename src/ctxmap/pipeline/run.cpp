@@ -172,17 +172,25 @@ Stage eval_stage(const RunContext& c) {
            "movability_map_vs_gt.png"},
           {},
           {}};
-  s.inputs.config = section_yaml("eval", c.config.eval);
-  s.inputs.run_files = {"semantic_map.csv", "poses.csv", "map.yaml", "map.pgm"};
-  // Beam ids settle overlapping footprints, so the scans' ground truth counts too.
-  s.inputs.recording_files = recording_inputs(c, {.ground_truth = true});
+  // The map section builds the true-pose map of map completeness.
+  s.inputs.config = section_yaml("eval", c.config.eval) + section_yaml("map", c.config.map);
+  s.inputs.run_files = {"semantic_map.csv", "poses.csv", "gm_points.csv", "map.yaml", "map.pgm"};
+  // Beam ids settle overlapping footprints and give map completeness its cells, so the scans'
+  // ground truth counts too; the scans themselves place the beams and build the true-pose map.
+  s.inputs.recording_files = recording_inputs(c, {.scans = true, .ground_truth = true});
   s.run = [&c] {
-    const json m = run_eval_stage(c.rec, c.config.eval, c.out).metrics;
-    return StageOutcome{{{"miou", m.at("miou")},
-                         {"macc", m.at("macc")},
-                         {"pq", m.at("pq")},
-                         {"sq", m.at("sq")},
-                         {"rq", m.at("rq")}}};
+    const json m = run_eval_stage(c.rec, c.config.eval, c.config.map, c.out).metrics;
+    const json& completeness = m.at("map_completeness");
+    return StageOutcome{
+        {{"miou", m.at("miou")},
+         {"macc", m.at("macc")},
+         {"pq", m.at("pq")},
+         {"sq", m.at("sq")},
+         {"rq", m.at("rq")},
+         {"completeness", completeness.is_null() ? json() : completeness.at("overall")},
+         {"completeness_true_poses",
+          completeness.is_null() ? json() : completeness.at("true_pose_map").at("overall")},
+         {"ate_rmse", m.at("trajectory").at("ate_rmse")}}};
   };
   return s;
 }

@@ -25,8 +25,10 @@ StudyRow run_row(const std::string& name, const fs::path& recording, const fs::p
     if (!r.incomplete.empty()) label = name + " (incomplete " + r.name + ": " + r.incomplete + ")";
   for (const auto& r : reports) {
     if (r.name != "eval") continue;
+    const auto completeness = r.summary.value("completeness", nlohmann::json());
     return {label, 100.0 * r.summary.at("miou").get<double>(),
-            100.0 * r.summary.at("macc").get<double>(), 100.0 * r.summary.at("pq").get<double>()};
+            100.0 * r.summary.at("macc").get<double>(), 100.0 * r.summary.at("pq").get<double>(),
+            completeness.is_number() ? 100.0 * completeness.get<double>() : -1.0};
   }
   throw core::Error("study needs a recording with ground truth (no eval stage ran)",
                     {recording.string(), 0, ""});
@@ -38,19 +40,29 @@ std::string cell(double v, double base, bool first) {
   return fmt::format("{:.2f} {}", v, v > base ? "(+)" : "(-)");
 }
 
+std::string completeness_cell(const StudyRow& row, const StudyRow& first, bool is_first) {
+  if (row.completeness < 0.0) return "-";
+  if (first.completeness < 0.0) return fmt::format("{:.2f}", row.completeness);
+  return cell(row.completeness, first.completeness, is_first);
+}
+
 std::string table(const std::vector<StudyRow>& rows, const std::string& head) {
-  std::string md = "| " + head + " | mIoU | mAcc | PQ |\n|---|---|---|---|\n";
+  std::string md =
+      "| " + head + " | mIoU | mAcc | PQ | Map completeness |\n|---|---|---|---|---|\n";
   for (std::size_t i = 0; i < rows.size(); ++i)
     md += fmt::format(
-        "| {} | {} | {} | {} |\n", rows[i].name, cell(rows[i].miou, rows[0].miou, i == 0),
-        cell(rows[i].macc, rows[0].macc, i == 0), cell(rows[i].pq, rows[0].pq, i == 0));
+        "| {} | {} | {} | {} | {} |\n", rows[i].name, cell(rows[i].miou, rows[0].miou, i == 0),
+        cell(rows[i].macc, rows[0].macc, i == 0), cell(rows[i].pq, rows[0].pq, i == 0),
+        completeness_cell(rows[i], rows[0], i == 0));
   return md;
 }
 
+// completeness is empty where the recording has no beam ids.
 std::string csv(const std::vector<StudyRow>& rows) {
-  std::string s = "row,miou,macc,pq\n";
+  std::string s = "row,miou,macc,pq,completeness\n";
   for (const auto& r : rows)
-    s += fmt::format("\"{}\",{:.4f},{:.4f},{:.4f}\n", r.name, r.miou, r.macc, r.pq);
+    s += fmt::format("\"{}\",{:.4f},{:.4f},{:.4f},{}\n", r.name, r.miou, r.macc, r.pq,
+                     r.completeness < 0.0 ? std::string() : fmt::format("{:.4f}", r.completeness));
   return s;
 }
 

@@ -14,6 +14,8 @@ namespace ctxmap::pipeline {
 struct StudyRow {
   std::string name;
   double miou = 0, macc = 0, pq = 0;  // percent
+  // Map completeness of the run's map, percent; negative when the recording has no beam ids.
+  double completeness = -1;
 };
 
 struct StudyResult {
