@@ -80,6 +80,8 @@ TEST(InstanceCounts, MergedAndSplitAtOnce) {
   const auto c = p.count();
   EXPECT_EQ(c.split, 1);
   EXPECT_EQ(c.merged, 2);
+  EXPECT_EQ(c.split_ids, std::vector<int>{1});
+  EXPECT_EQ(c.merged_ids, (std::vector<int>{1, 2}));
 }
 
 // Void points count nowhere; unassigned points (instance 0) count in the object's size only.

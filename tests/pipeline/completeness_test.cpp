@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <memory>
 
@@ -80,19 +81,22 @@ TEST_F(Completeness, ARotatedAndShiftedRunFrameGivesTheSameFigure) {
   EXPECT_EQ(moved.run_map.covered, truth.run_map.covered);
 }
 
-// Half of the pallet's map points gone (those with x above the pallet's centre): its completeness
-// falls to what is left, and an empty map covers nothing.
+// The pallet's map points on one side of its centre line gone (the robot sees its west face, which
+// the line halves): its completeness falls to what is left, and an empty map covers nothing.
 TEST_F(Completeness, AMapMissingASurfaceSaysSo) {
   const io::Recording rec = io::Recording::open(rec_dir());
-  const double cx = rec.ground_truth()->objects.at(0).pose.x;
+  const core::Pose2 pallet = rec.ground_truth()->objects.at(0).pose;
   auto gm = slam::read_gm_points(oracle_run() / "gm_points.csv");
-  std::erase_if(gm, [cx](const slam::GmPoint& p) { return p.p.x() > cx && p.p.x() < cx + 1.0; });
+  std::erase_if(gm, [&](const slam::GmPoint& p) {
+    return std::abs(p.p.x() - pallet.x) < 1.0 && p.p.y() > pallet.y;
+  });
   ctxmap::testing::TempDir run("completeness_cut");
   fs::copy_file(oracle_run() / "poses.csv", run / "poses.csv");
   slam::write_gm_points(run / "gm_points.csv", gm);
   const CompletenessReport cut = measure(run.path());
-  EXPECT_LT(cut.run_map.overall, cut.true_pose_map.overall - 0.1);
-  EXPECT_GT(cut.run_map.covered, 0);
+  EXPECT_LT(cut.run_map.overall, 0.8);
+  EXPECT_GT(cut.run_map.overall, 0.2);
+  EXPECT_GE(cut.true_pose_map.overall, 0.98);
 
   slam::write_gm_points(run / "gm_points.csv", {});
   EXPECT_EQ(measure(run.path()).run_map.covered, 0);

@@ -104,8 +104,11 @@ TEST_F(StageContract, ManifestListsEveryDeclaredInputWithItsHash) {
 TEST_F(StageContract, ConfigKeyOfAStageRerunsItAndTheStagesAfter) {
   ASSERT_EQ(run(), kStages);
   EXPECT_TRUE(run().empty());
-  // eval's one key is the truth tolerance, which also labels the map points of the segment stage
-  // (its stage metrics and the oracles): the first stage that reads it re-runs.
+  // A key only eval reads (map completeness) re-runs eval alone.
+  config_.eval.completeness_min_hits = 4;
+  EXPECT_EQ(run(), from("eval"));
+  // The truth tolerance also labels the map points of the segment stage (its stage metrics and the
+  // oracles): the first stage that reads it re-runs.
   config_.eval.tolerance_m = 0.11;
   EXPECT_EQ(run(), from("segment"));
   config_.fusion.tolerance_cells = 5;

@@ -33,11 +33,13 @@ InstanceCounts count_instances(const std::vector<fusion::SemanticPoint>& predict
   c.gt = static_cast<int>(points.size());
   c.predicted = static_cast<int>(predicted_ids.size());
   for (const auto& [g, segments] : parts) {
-    if (segments.size() >= 2) ++c.split;
+    if (segments.size() >= 2) c.split_ids.push_back(g);
     bool merged = false;
     for (const int s : segments) merged = merged || owners[s] >= 2;
-    if (merged) ++c.merged;
+    if (merged) c.merged_ids.push_back(g);
   }
+  c.merged = static_cast<int>(c.merged_ids.size());
+  c.split = static_cast<int>(c.split_ids.size());
   return c;
 }
 

@@ -26,6 +26,7 @@ struct InstanceCounts {
   int predicted = 0;  // distinct predicted instances > 0 over all map points
   int merged = 0;
   int split = 0;
+  std::vector<int> merged_ids, split_ids;  // GtObject::id of those counted, ascending
 };
 
 // predicted[i] and truth[i] describe the same map point (core::Error when the lengths differ).

@@ -33,7 +33,9 @@ void add_map_figures(json& j, std::string& md, const io::Recording& rec,
   j["instances"] = {{"gt", instances.gt},
                     {"predicted", instances.predicted},
                     {"merged", instances.merged},
-                    {"split", instances.split}};
+                    {"split", instances.split},
+                    {"merged_ids", instances.merged_ids},
+                    {"split_ids", instances.split_ids}};
   md += fmt::format(
       "\n| Instances | True | Predicted | Merged | Split |\n|---|---:|---:|---:|---:|\n"
       "| count | {} | {} | {} | {} |\n",
