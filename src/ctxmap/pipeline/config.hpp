@@ -38,7 +38,9 @@ void visit_fields(V& v, PipelineConfig& c) {
   v.section("association", c.association, "instance clustering of the masks' footprints");
   v.section("reasoning", c.reasoning, "VLM reasoning: class and movability of each object");
   v.section("fusion", c.fusion, "the semantic map: GM points labelled from the clusters");
-  v.section("eval", c.eval, "evaluation against ground truth (mIoU, mAcc, PQ)");
+  v.section("eval", c.eval,
+            "evaluation against ground truth (mIoU, mAcc, PQ, map completeness, instances merged "
+            "and split)");
 }
 
 // Reads a config file; keys not given keep their defaults, unknown keys are an error.

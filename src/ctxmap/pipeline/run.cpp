@@ -34,6 +34,17 @@ std::string section_yaml(const char* name, const T& section) {
   return YAML::Dump(n) + "\n";
 }
 
+// The one eval key the stages before eval read (the truth tolerance), in the form the whole eval
+// section had while it held nothing else: keys only eval reads (map completeness, instance counts)
+// re-run eval alone, and runs made before those keys existed stay valid.
+std::string truth_tolerance_yaml(const EvalStageConfig& eval) {
+  YAML::Node only;
+  only["tolerance_m"] = core::to_yaml(eval)["tolerance_m"];
+  YAML::Node n;
+  n["eval"] = only;
+  return YAML::Dump(n) + "\n";
+}
+
 // What every stage closure needs; the stages hold references to it.
 struct RunContext {
   const io::Recording& rec;
@@ -73,7 +84,7 @@ Stage segment_stage(const RunContext& c) {
   Stage s{"segment", {}, {"keyframes.csv", "observations.json"}, {"masks", "correspondences"}, {}};
   // eval.tolerance_m labels the map points with the ground truth (stage metrics, oracles).
   s.inputs.config =
-      section_yaml("perception", c.config.perception) + section_yaml("eval", c.config.eval);
+      section_yaml("perception", c.config.perception) + truth_tolerance_yaml(c.config.eval);
   s.inputs.run_files = {"poses.csv", "gm_points.csv"};
   // Ground truth labels the map points and the observations (stage metrics, oracles).
   s.inputs.recording_files =
@@ -147,7 +158,7 @@ Stage fuse_stage(const RunContext& c) {
   // The association section's object-size limit bounds growing.
   s.inputs.config = section_yaml("fusion", c.config.fusion) +
                     section_yaml("association", c.config.association) +
-                    (oracle ? section_yaml("eval", c.config.eval) + "oracle: true\n" : "") +
+                    (oracle ? truth_tolerance_yaml(c.config.eval) + "oracle: true\n" : "") +
                     (truth_attributes ? "truth attributes: true\n" : "");
   s.inputs.run_files = {"gm_points.csv",   "clusters.json", "observations.json",
                         "reasoning.jsonl", "map.yaml",      "map.pgm"};
