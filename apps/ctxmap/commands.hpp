@@ -12,6 +12,7 @@ namespace ctxmap::app {
 
 void register_config(CLI::App& app);
 void register_simulate(CLI::App& app);
+void register_generate_scene(CLI::App& app);
 void register_check(CLI::App& app);
 void register_overview(CLI::App& app);
 void register_slam(CLI::App& app);

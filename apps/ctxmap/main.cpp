@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", CTXMAP_VERSION);
   app.require_subcommand(1);
   ctxmap::app::register_simulate(app);
+  ctxmap::app::register_generate_scene(app);
   ctxmap::app::register_check(app);
   ctxmap::app::register_overview(app);
   ctxmap::app::register_slam(app);

@@ -201,6 +201,26 @@ Scene parse_scene(const std::string& yaml_text, const std::string& path) {
   return scene;
 }
 
+RobotSpec parse_robot_section(const std::string& yaml_text, const std::string& path) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::ParserException& e) {
+    throw core::Error("YAML syntax error: " + e.msg, {path, e.mark.line + 1, ""});
+  }
+  if (!root.IsMap() || !root["robot"])
+    throw core::Error("a robot file must be a mapping with a robot: section", {path, 1, "robot"});
+  for (const auto& kv : root) {
+    const std::string key = kv.first.Scalar();
+    if (key != "robot") fail_at(kv.first, path, key, "unknown key (only robot: belongs here)");
+  }
+  Scene scene;
+  core::read_yaml(root["robot"], scene.robot, path, "robot");
+  validate_lasers(scene, root["robot"], path);
+  validate_camera_and_rates(scene, root["robot"], path);
+  return scene.robot;
+}
+
 Scene load_scene(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw core::Error("cannot open scene file", {path, 0, ""});

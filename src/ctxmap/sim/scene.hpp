@@ -162,6 +162,9 @@ struct Scene {
 Scene load_scene(const std::string& path);
 // Same, from text (path only names the source in errors).
 Scene parse_scene(const std::string& yaml_text, const std::string& path);
+// A file holding only a `robot:` section as in a scene (ctxmap generate-scene --robot FILE), read
+// and checked as the scene reader does.
+RobotSpec parse_robot_section(const std::string& yaml_text, const std::string& path);
 
 template <class V>
 void visit_fields(V& v, LabelSpec& s) {
