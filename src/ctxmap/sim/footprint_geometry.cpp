@@ -4,9 +4,12 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <mutex>
+#include <tuple>
 
 #include "ctxmap/core/error.hpp"
 #include "ctxmap/sim/prefabs.hpp"
+#include "ctxmap/sim/world.hpp"
 
 namespace ctxmap::sim {
 
@@ -60,25 +63,32 @@ bool contains(const Box2& outer, const Box2& inner, double tolerance) {
   return true;
 }
 
+PrefabFootprint prefab_footprint(const std::string& prefab, const std::array<double, 3>& scale) {
+  static std::mutex mutex;
+  static std::map<std::tuple<std::string, double, double, double>, PrefabFootprint> cache;
+  const auto key = std::make_tuple(prefab, scale[0], scale[1], scale[2]);
+  const std::lock_guard<std::mutex> lock(mutex);
+  if (const auto it = cache.find(key); it != cache.end()) return it->second;
+  // The simulator's own footprint of the model alone at the origin.
+  Scene one;
+  one.name = "footprint";
+  ObjectSpec o;
+  o.id = 1, o.name = "o", o.class_name = "o", o.movability = "movable";
+  o.prefab = prefab;
+  o.scale = scale;
+  one.objects.push_back(o);
+  const World world(one);
+  Vec2 lo = Vec2::Constant(1e300), hi = Vec2::Constant(-1e300);
+  for (const Vec2& p : world.objects().front().footprint) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+  PrefabFootprint f;
+  f.offset = 0.5 * (lo + hi);
+  f.size = hi - lo;
+  cache.emplace(key, f);
+  return f;
+}
+
 Vec2 prefab_extent(const std::string& prefab) {
-  static const std::map<std::string, Vec2> table = {
-      {"euro_pallet", {1.2, 0.8}},
-      {"pallet_jack", {1.58, 0.54}},
-      {"forklift", {2.9, 1.06}},
-      {"shelf", {2.74, 1.08}},
-      {"box", {0.6, 0.4}},
-      {"container", {1.24, 0.84}},
-      {"barrier", {2.15, 0.25}},
-      {"charging_station", {0.61, 1.6}},
-      {"transfer_station", {1.3, 1.3}},
-      {"conveyor", {3.0, 0.97}},
-      {"tool_cabinet", {0.78, 0.47}},
-      {"amr", {0.93, 0.61}},
-      {"person", {0.32, 0.62}},
-  };
-  const auto it = table.find(prefab);
-  if (it == table.end()) throw core::Error("no footprint known for prefab '" + prefab + "'");
-  return it->second;
+  return prefab_footprint(prefab, {1, 1, 1}).size;
 }
 
 Vec2 prefab_load_xy(const std::string& prefab, const std::array<double, 3>& scale) {

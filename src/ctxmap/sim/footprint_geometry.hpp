@@ -28,8 +28,15 @@ double distance_to_box(const Box2& box, const core::Vec2& p);
 // True when every corner of `inner` lies inside `outer` (up to `tolerance`).
 bool contains(const Box2& outer, const Box2& inner, double tolerance);
 
-// Nominal footprint extents [m] (x, y) of a prefab, unscaled: the table in docs/scenes.md.
-// Throws core::Error for a name without a footprint.
+// The footprint of a prefab model in its object frame: the bounding rectangle of its parts (the
+// size table in docs/scenes.md), whose centre need not be the frame origin (a charger's base plate
+// reaches back, a conveyor's motor out to one side). Built from the model itself, cached.
+struct PrefabFootprint {
+  core::Vec2 offset = core::Vec2::Zero();  // rectangle centre in the object frame
+  core::Vec2 size = core::Vec2::Zero();
+};
+PrefabFootprint prefab_footprint(const std::string& prefab, const std::array<double, 3>& scale);
+// Unscaled footprint size (x, y) [m].
 core::Vec2 prefab_extent(const std::string& prefab);
 // The xy of a prefab's load point (scaled), where a carried object's frame sits.
 core::Vec2 prefab_load_xy(const std::string& prefab, const std::array<double, 3>& scale);

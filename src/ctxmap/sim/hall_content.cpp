@@ -11,7 +11,11 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 constexpr double kHalfPi = 0.5 * std::numbers::pi;
-constexpr double kBayLength = 2.74, kBayDepth = 1.08;
+// A rack bay's footprint, from the shelf model.
+double bay(int axis) {
+  static const core::Vec2 size = prefab_extent("shelf");
+  return size[axis];
+}
 
 double mm(double v) {
   return std::round(v * 1000.0) / 1000.0;
@@ -55,7 +59,7 @@ struct RackLine {
 std::vector<double> rack_rows(double height, double aisle, double& aisle_out, double& slack) {
   int n = 1;
   auto total = [&](int rows, double a) {
-    return rows == 1 ? 2 * kBayDepth : 2 * kBayDepth + (rows - 2) * 2 * kBayDepth + (rows - 1) * a;
+    return rows == 1 ? 2 * bay(1) : 2 * bay(1) + (rows - 2) * 2 * bay(1) + (rows - 1) * a;
   };
   while (total(n + 1, aisle) <= height) ++n;
   if (total(n, aisle) > height) return {};
@@ -65,7 +69,7 @@ std::vector<double> rack_rows(double height, double aisle, double& aisle_out, do
   slack = height - total(n, aisle_out);
   std::vector<double> depths;
   for (int i = 0; i < n; ++i)
-    depths.push_back(n == 1 || (i > 0 && i < n - 1) ? 2 * kBayDepth : kBayDepth);
+    depths.push_back(n == 1 || (i > 0 && i < n - 1) ? 2 * bay(1) : bay(1));
   return depths;
 }
 
@@ -78,14 +82,14 @@ void rack_extras(Placer& placer, const std::vector<RackLine>& lines,
       std::vector<ObjectSpec> stack;
       double len = 0;
       if (rng.bernoulli(0.4)) {
-        stack = carrier_stack(false), len = 1.58;
+        stack = carrier_stack(false), len = prefab_extent("pallet_jack").x();
       } else if (rng.bernoulli(0.5)) {
-        stack = {make_object("person")}, len = 0.32;
+        stack = {make_object("person")}, len = prefab_extent("person").x();
       } else {
         const int kind = static_cast<int>(rng.uniform() * kGoodsKinds) % kGoodsKinds;
         stack = goods_stack(kind, rng), len = goods_extent(kind).x();
       }
-      stack[0].pose = {end + dir * 0.5 * len, l.y, left ? 0.0 : kPi};
+      set_footprint_pose(stack[0], {end + dir * 0.5 * len, l.y}, left ? 0.0 : kPi);
       placer.place(stack);
     }
   for (const AisleSpec& a : aisles) {
@@ -94,13 +98,17 @@ void rack_extras(Placer& placer, const std::vector<RackLine>& lines,
     const double face = a.y + side * 0.5 * a.width;
     if (rng.bernoulli(0.5)) {
       ObjectSpec p = make_object("person");
-      p.pose = {x, face - side * 0.16, side > 0 ? kHalfPi : -kHalfPi};  // facing the rack
+      // Facing the rack.
+      set_footprint_pose(p, {x, face - side * 0.5 * prefab_extent("person").x()},
+                         side > 0 ? kHalfPi : -kHalfPi);
       placer.place({p});
     }
     if (rng.bernoulli(0.3)) {
       ObjectSpec r = make_object("amr");
-      r.pose = {rng.uniform(a.x0 + 0.5, std::max(a.x0 + 0.5, a.x1 - 0.5)), face - side * 0.305,
-                rng.bernoulli(0.5) ? 0.0 : kPi};
+      set_footprint_pose(r,
+                         {rng.uniform(a.x0 + 0.5, std::max(a.x0 + 0.5, a.x1 - 0.5)),
+                          face - side * 0.5 * prefab_extent("amr").y()},
+                         rng.bernoulli(0.5) ? 0.0 : kPi);
       placer.place({r});
     }
   }
@@ -112,25 +120,25 @@ void fill_racks(Placer& placer, HallBlock& b, const ContentParams& p, std::vecto
       rng.bernoulli(0.85) ? rng.uniform(p.aisle_min, 3.2) : rng.uniform(3.2, p.aisle_max);
   double a = 0, slack = 0;
   const std::vector<double> depths = rack_rows(b.y1 - b.y0, mm(aisle), a, slack);
-  const int bays = static_cast<int>(std::floor((b.x1 - b.x0) / kBayLength));
+  const int bays = static_cast<int>(std::floor((b.x1 - b.x0) / bay(0)));
   if (depths.empty() || bays < 1) return;
   // Floor left beside the rows becomes a staging strip along the lane when it is deep enough.
   const bool strip_below = rng.bernoulli(0.5);
   const double margin = slack >= 1.3 ? 0.0 : mm(rng.uniform(0, slack));
   double y = mm(strip_below && slack >= 1.3 ? b.y0 + slack : b.y0 + margin);
-  const double rows_x = mm(b.x0 + rng.uniform(0, b.x1 - b.x0 - bays * kBayLength));
+  const double rows_x = mm(b.x0 + rng.uniform(0, b.x1 - b.x0 - bays * bay(0)));
   std::vector<RackLine> lines;
   std::vector<AisleSpec> aisles;
   for (std::size_t i = 0; i < depths.size(); ++i) {
     // Rows line up; now and then one is a bay short, leaving floor at its end.
-    double x0 = rows_x, x1 = rows_x + bays * kBayLength;
+    double x0 = rows_x, x1 = rows_x + bays * bay(0);
     if (bays > 2 && rng.bernoulli(0.25)) {
       if (rng.bernoulli(0.5))
-        x0 += kBayLength;
+        x0 += bay(0);
       else
-        x1 -= kBayLength;
+        x1 -= bay(0);
     }
-    for (double dy = 0.5 * kBayDepth; dy < depths[i]; dy += kBayDepth)
+    for (double dy = 0.5 * bay(1); dy < depths[i]; dy += bay(1))
       lines.push_back({mm(y + dy), mm(x0), mm(x1)});
     y += depths[i];
     if (i + 1 < depths.size()) {
@@ -144,9 +152,10 @@ void fill_racks(Placer& placer, HallBlock& b, const ContentParams& p, std::vecto
     b.corridor_width.push_back(ai.width);
   }
   for (const RackLine& l : lines)
-    for (int k = 0; l.x_start + (k + 1) * kBayLength <= l.x_end + 1e-9; ++k) {
+    for (int k = 0; l.x_start + (k + 1) * bay(0) <= l.x_end + 1e-9; ++k) {
       ObjectSpec s = make_object("shelf");
-      s.pose = {mm(l.x_start + (k + 0.5) * kBayLength), l.y, rng.bernoulli(0.5) ? 0.0 : kPi};
+      set_footprint_pose(s, {mm(l.x_start + (k + 0.5) * bay(0)), l.y},
+                         rng.bernoulli(0.5) ? 0.0 : kPi);
       placer.place({s});
     }
   if (slack >= 1.3) {
@@ -160,7 +169,7 @@ void fill_racks(Placer& placer, HallBlock& b, const ContentParams& p, std::vecto
   for (AisleSpec ai : aisles) {
     double lo = ai.x1, hi = ai.x0;
     for (const RackLine& l : lines)
-      if (std::abs(std::abs(l.y - ai.y) - 0.5 * (ai.width + kBayDepth)) < 1e-6)
+      if (std::abs(std::abs(l.y - ai.y) - 0.5 * (ai.width + bay(1))) < 0.002)
         lo = std::min(lo, l.x_start), hi = std::max(hi, l.x_end);
     ai.x0 = lo, ai.x1 = hi;
     out.push_back(ai);
@@ -216,19 +225,21 @@ void fill_yard(Placer& placer, HallBlock& b, const ContentParams& p, core::Rng& 
     std::vector<ObjectSpec> item = yard_item(rng);
     const double yaw = rng.bernoulli(0.6) ? (static_cast<int>(rng.uniform() * 4) % 4) * kHalfPi
                                           : rng.uniform(-kPi, kPi);
-    item[0].pose = {rng.uniform(b.x0, b.x1), rng.uniform(b.y0, b.y1), core::normalize_angle(yaw)};
+    set_footprint_pose(item[0], {rng.uniform(b.x0, b.x1), rng.uniform(b.y0, b.y1)}, yaw);
     if (!placer.place(item) || item[0].prefab == "person" || !rng.bernoulli(0.5)) continue;
     // A neighbour touching it along its x axis.
-    const ObjectSpec& placed = placer.objects()[placer.objects().size() - item.size()];
-    std::vector<ObjectSpec> next = item[0].prefab == "forklift" || item[0].prefab == "pallet_jack"
+    const ObjectSpec placed = placer.objects()[placer.objects().size() - item.size()];
+    if (item[0].prefab == "forklift") continue;  // its load sticks out in front
+    std::vector<ObjectSpec> next = item[0].prefab == "pallet_jack"
                                        ? item
                                        : goods_stack(static_cast<int>(rng.uniform() * 2), rng);
-    const double step =
-        0.5 * (prefab_extent(placed.prefab).x() + prefab_extent(next[0].prefab).x());
-    const double d = item[0].prefab == "forklift" ? 0 : step;
-    if (d == 0) continue;
-    next[0].pose = {placed.pose.x + d * std::cos(placed.pose.yaw),
-                    placed.pose.y + d * std::sin(placed.pose.yaw), placed.pose.yaw};
+    const double yaw0 = placed.pose.yaw;
+    const core::Vec2 axis(std::cos(yaw0), std::sin(yaw0));
+    const PrefabFootprint f = prefab_footprint(placed.prefab, placed.scale);
+    const core::Vec2 center = core::Vec2(placed.pose.x, placed.pose.y) + f.offset.x() * axis +
+                              f.offset.y() * core::Vec2(-axis.y(), axis.x());
+    const double step = 0.5 * (f.size.x() + prefab_extent(next[0].prefab).x());
+    set_footprint_pose(next[0], center + step * axis, yaw0);
     for (auto& o : next)
       if (!o.on.empty()) o.on = "#0";
     placer.place(next);

@@ -54,85 +54,116 @@ double staging(Placer& placer, const Strip& s, double a, core::Rng& rng) {
   return placed_cols * e.x();
 }
 
+// Footprint size of a kind (x along the object, y across it).
+core::Vec2 size_of(const std::string& kind) {
+  return prefab_extent(make_object(kind).prefab);
+}
+
 double charging(Placer& placer, const Strip& s, double a, core::Rng& rng) {
-  const double c = a + 0.8;
-  if (!placer.place({s.put(make_object("charging_station"), c, s.b(0.61), s.facing())})) return 0;
+  const core::Vec2 st = size_of("charging_station"), amr = size_of("amr");
+  const double c = a + 0.5 * st.y();
+  if (!placer.place({s.put(make_object("charging_station"), c, s.b(st.x()), s.facing())})) return 0;
   // An AMR docked at the contacts, facing the station.
   if (rng.bernoulli(0.6))
-    placer.place({s.put(make_object("amr"), c, s.b(0.93, 0.61), s.facing() + kPi)});
-  return 1.6;
+    placer.place({s.put(make_object("amr"), c, s.b(amr.x(), st.x()), s.facing() + kPi)});
+  return st.y();
 }
 
 double transfer(Placer& placer, const Strip& s, double a, core::Rng& rng) {
-  if (!placer.place({s.put(make_object("transfer_station"), a + 0.65, s.b(1.3), s.facing())}))
+  const core::Vec2 st = size_of("transfer_station"), p = size_of("person");
+  if (!placer.place(
+          {s.put(make_object("transfer_station"), a + 0.5 * st.y(), s.b(st.x()), s.facing())}))
     return 0;
-  double used = 1.3;
-  if (rng.bernoulli(0.5) &&
-      placer.place({s.put(make_object("person"), a + 1.3 + 0.31, s.b(0.32, 0.3), s.facing())}))
-    used += 0.62;
+  double used = st.y();
+  if (rng.bernoulli(0.5) && placer.place({s.put(make_object("person"), a + used + 0.5 * p.y(),
+                                                s.b(p.x(), 0.3), s.facing())}))
+    used += p.y();
   return used;
 }
 
 double conveyor(Placer& placer, const Strip& s, double a, core::Rng& rng) {
+  const core::Vec2 cv = size_of("conveyor"), st = size_of("transfer_station"),
+                   p = size_of("person");
   const int n = uniform_int(rng, 1, 3);
   double used = 0;
   for (int i = 0; i < n; ++i) {
-    if (!placer.place({s.put(make_object("conveyor"), a + used + 1.5, s.b(0.97), 0.0)})) break;
-    used += 3.0;
+    if (!placer.place({s.put(make_object("conveyor"), a + used + 0.5 * cv.x(), s.b(cv.y()), 0.0)}))
+      break;
+    used += cv.x();
   }
   if (used == 0) return 0;
   // A transfer station at the end of the line, touching it.
-  if (rng.bernoulli(0.5) &&
-      placer.place({s.put(make_object("transfer_station"), a + used + 0.65, s.b(1.3), s.facing())}))
-    used += 1.3;
+  if (rng.bernoulli(0.5) && placer.place({s.put(make_object("transfer_station"),
+                                                a + used + 0.5 * st.y(), s.b(st.x()), s.facing())}))
+    used += st.y();
   if (rng.bernoulli(0.4))
-    placer.place({s.put(make_object("person"), a + 0.5 * used, s.b(0.32, 0.97), s.facing() + kPi)});
+    placer.place(
+        {s.put(make_object("person"), a + 0.5 * used, s.b(p.x(), cv.y()), s.facing() + kPi)});
   return used;
 }
 
 double cabinets(Placer& placer, const Strip& s, double a, core::Rng& rng) {
+  const core::Vec2 cb = size_of("tool_cabinet"), p = size_of("person");
   const int n = uniform_int(rng, 1, 4);
   double used = 0;
   for (int i = 0; i < n; ++i) {
-    if (!placer.place({s.put(make_object("tool_cabinet"), a + used + 0.39, s.b(0.47), 0.0)})) break;
-    used += 0.78;
+    if (!placer.place(
+            {s.put(make_object("tool_cabinet"), a + used + 0.5 * cb.x(), s.b(cb.y()), 0.0)}))
+      break;
+    used += cb.x();
   }
   if (used > 0 && rng.bernoulli(0.3))
-    placer.place({s.put(make_object("person"), a + 0.5 * used, s.b(0.32, 0.47), s.facing() + kPi)});
+    placer.place(
+        {s.put(make_object("person"), a + 0.5 * used, s.b(p.x(), cb.y()), s.facing() + kPi)});
   return used;
 }
 
 // A run of barriers along the far edge of the strip (the lane side of a wall band).
 double barriers(Placer& placer, const Strip& s, double a, core::Rng& rng) {
+  const core::Vec2 br = size_of("barrier");
   const int n = uniform_int(rng, 1, 3);
   Strip far = s;
   far.at_lo = !s.at_lo;
   double used = 0;
   for (int i = 0; i < n; ++i) {
-    if (!placer.place({far.put(make_object("barrier"), a + used + 1.075, far.b(0.25), 0.0)})) break;
-    used += 2.15;
+    if (!placer.place(
+            {far.put(make_object("barrier"), a + used + 0.5 * br.x(), far.b(br.y()), 0.0)}))
+      break;
+    used += br.x();
   }
   return used;
 }
 
 double carrier(Placer& placer, const Strip& s, double a, core::Rng& rng) {
   const bool forklift = rng.bernoulli(0.4);
-  // A forklift's pallet sticks out 0.45 m in front of it (load point 1.2 m ahead, pallet 1.2 m).
-  const double len = forklift ? 3.35 : 1.58, wid = forklift ? 1.06 : 0.8;
+  std::vector<ObjectSpec> stack = carrier_stack(forklift);
+  // The stack's extent along the carrier: a forklift's pallet sticks out in front of it.
+  std::vector<ObjectSpec> named = stack;
+  for (std::size_t k = 0; k < named.size(); ++k) named[k].name = "#" + std::to_string(k);
+  const Footprints f = object_footprints(named);
+  double lo = 1e9, hi = -1e9, wid = 0;
+  for (const Box2& b : f.boxes) {
+    lo = std::min(lo, b.center.x() - b.half.x()), hi = std::max(hi, b.center.x() + b.half.x());
+    wid = std::max(wid, 2 * b.half.y());
+  }
   if (s.depth() < wid) return 0;
   const bool flip = rng.bernoulli(0.5);
-  const double c = forklift ? (flip ? a + 1.9 : a + 1.45) : a + 0.79;
-  if (!placer.place(at(carrier_stack(forklift), s, c, s.b(wid), flip ? kPi : 0.0))) return 0;
-  return len;
+  const Box2& base = f.boxes[0];  // the carrier's own footprint centre, relative to the stack
+  const double c = flip ? a + (hi - base.center.x()) : a + (base.center.x() - lo);
+  stack[0] = s.put(stack[0], c, s.b(wid), flip ? kPi : 0.0);
+  if (!placer.place(stack)) return 0;
+  return hi - lo;
 }
 
 double people(Placer& placer, const Strip& s, double a, core::Rng& rng) {
+  const core::Vec2 p = size_of("person"), r = size_of("amr");
   if (rng.bernoulli(0.6))
-    return placer.place({s.put(make_object("person"), a + 0.31, s.b(0.32, rng.uniform(0, 0.4)),
-                               s.facing() + rng.uniform(-0.5, 0.5))})
-               ? 0.62
+    return placer.place(
+               {s.put(make_object("person"), a + 0.5 * p.y(), s.b(p.x(), rng.uniform(0, 0.4)),
+                      s.facing() + rng.uniform(-0.5, 0.5))})
+               ? p.y()
                : 0;
-  return placer.place({s.put(make_object("amr"), a + 0.465, s.b(0.61), 0.0)}) ? 0.93 : 0;
+  return placer.place({s.put(make_object("amr"), a + 0.5 * r.x(), s.b(r.y()), 0.0)}) ? r.x() : 0;
 }
 
 }  // namespace
@@ -142,17 +173,12 @@ double Strip::facing() const {
 }
 
 ObjectSpec Strip::put(ObjectSpec o, double a, double b, double yaw_rel) const {
-  const core::Vec2 p = origin + a * u + b * v();
-  o.pose.x = p.x();
-  o.pose.y = p.y();
-  o.pose.yaw = core::normalize_angle(std::atan2(u.y(), u.x()) + yaw_rel);
+  set_footprint_pose(o, origin + a * u + b * v(), std::atan2(u.y(), u.x()) + yaw_rel);
   return o;
 }
 
 core::Vec2 goods_extent(int kind) {
-  if (kind <= 1) return {1.2, 0.8};
-  if (kind <= 3) return {1.24, 0.84};
-  return {0.6, 0.4};
+  return prefab_extent(kind <= 1 ? "euro_pallet" : kind <= 3 ? "container" : "box");
 }
 
 std::vector<ObjectSpec> goods_stack(int kind, core::Rng& rng) {

@@ -25,7 +25,8 @@ struct Strip {
   }
   // The yaw (relative to u) that points an object's x axis away from the anchor edge.
   double facing() const;
-  // The object placed at strip coordinates (a, b), its x axis turned by yaw_rel from u.
+  // The object with its footprint centred at strip coordinates (a, b), its x axis turned by
+  // yaw_rel from u.
   ObjectSpec put(ObjectSpec o, double a, double b, double yaw_rel) const;
 };
 

@@ -43,12 +43,18 @@ const std::map<std::string, Kind>& kinds() {
   return table;
 }
 
-Box2 own_box(const ObjectSpec& o, const core::Vec2& center, double yaw) {
-  const core::Vec2 e = prefab_extent(o.prefab);
+core::Vec2 rotated(const core::Vec2& v, double yaw) {
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  return {c * v.x() - s * v.y(), s * v.x() + c * v.y()};
+}
+
+// `origin` is the object frame's position.
+Box2 own_box(const ObjectSpec& o, const core::Vec2& origin, double yaw) {
+  const PrefabFootprint f = prefab_footprint(o.prefab, o.scale);
   Box2 b;
-  b.center = center;
+  b.center = origin + rotated(f.offset, yaw);
   b.yaw = yaw;
-  b.half = 0.5 * core::Vec2(e.x() * o.scale[0], e.y() * o.scale[1]);
+  b.half = 0.5 * f.size;
   return b;
 }
 
@@ -67,6 +73,11 @@ ObjectSpec make_object(const std::string& kind) {
   if (kind == "transfer_station")
     o.labels.push_back({.text = "TRANSFER STATION", .width = 1.25, .height = 0.36});
   return o;
+}
+
+void set_footprint_pose(ObjectSpec& o, const core::Vec2& center, double yaw) {
+  const core::Vec2 origin = center - rotated(prefab_footprint(o.prefab, o.scale).offset, yaw);
+  o.pose = {origin.x(), origin.y(), core::normalize_angle(yaw)};
 }
 
 Footprints object_footprints(const std::vector<ObjectSpec>& objects) {

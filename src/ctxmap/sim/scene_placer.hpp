@@ -17,6 +17,9 @@ namespace ctxmap::sim {
 // aliases, prefab and movability as the demo hall writes them; id and name come from the Placer.
 ObjectSpec make_object(const std::string& kind);
 
+// Sets the pose of a floor-standing object so that its footprint's centre lies at `center`.
+void set_footprint_pose(ObjectSpec& o, const core::Vec2& center, double yaw);
+
 // Footprints of objects in the world, resolving `on` chains among `objects` (a carrier must come
 // before what it carries). stack[i] is the index of the bottom carrier of object i.
 struct Footprints {
