@@ -3,7 +3,6 @@
 #include <fmt/format.h>
 
 #include <cmath>
-#include <cstdlib>
 
 #include "ctxmap/core/error.hpp"
 #include "ctxmap/core/rng.hpp"
@@ -108,13 +107,6 @@ GeneratedScene generate_hall(const SceneGeneratorOptions& options) {
   core::Rng wall_rng(seed, kWalls);
   fill_wall_bands(placer, layout, style.walls, wall_rng);
   scene.objects = placer.take();
-  if (std::getenv("CTXMAP_GEN_DEBUG"))
-    for (const HallBlock& b : layout.blocks) {
-      std::string ys;
-      for (double y : b.corridors_y) ys += fmt::format(" {}", y);
-      fmt::print(stderr, "block {},{} {} [{}, {}] x [{}, {}] corridors{}\n", b.ix, b.iy,
-                 block_kind_name(b.kind), b.x0, b.x1, b.y0, b.y1, ys);
-    }
   const RoutePlan plan = plan_route(layout, half.norm() + 0.1);
   set_route(scene, plan);
   out.blocked = layout.blocked;
