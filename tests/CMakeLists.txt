@@ -71,3 +71,14 @@ foreach(t test_reasoning test_pipeline test_install)
                                CPPHTTPLIB_ZLIB_SUPPORT CPPHTTPLIB_BROTLI_SUPPORT)
   endif()
 endforeach()
+
+# bench/generalization (a Python script, standard library only): its orchestration against a fake
+# ctxmap and its report on files written by ctxmap (tests/bench).
+find_package(Python3 3.9 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME bench_generalization
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/bench/test_generalization.py)
+  set_tests_properties(bench_generalization PROPERTIES TIMEOUT 300 LABELS bench)
+else()
+  message(WARNING "python3 not found: the bench_generalization test is not registered")
+endif()
