@@ -82,11 +82,13 @@ class Bench(unittest.TestCase):
         self.assertEqual(r["arguments"]["size"], "14x10")
         self.assertEqual(r["ctxmap"]["version"], "0.0.0-fake")
         self.assertIn("| seed_01 | 14x10 | 11 | 12 | 2 lasers @ 0.12/0.25 m, cam 1.00 m, pitch 6°, fov 80°, "
-                      "k1 -0.05 | 79.0 | 84.0 | 69.0 | 89.0 | 94.0 | 79.0 | 1 | 2 | 0.890 | 0.980 | pallet 0.790 "
+                      "k1 -0.05 | 79.00 | 84.00 | 69.00 | 89.00 | 94.00 | 79.00 | 1 | 2 | 0.890 | 0.980 | pallet 0.790 "
                       "| 0.010 | 0.100 |", md)
         self.assertIn("| **worst** |", md)
-        self.assertIn("| pallet | 78.5 | 78.0 | 2 | 88.5 | 88.0 | 2 | 0.785 | 0.780 | 2 |", md)
+        self.assertIn("| pallet | 78.50 | 78.00 | 2 | 88.50 | 88.00 | 2 | 0.785 | 0.780 | 2 |", md)
         self.assertIn("oracle VLM", md)
+        self.assertIn("Halls: generated from seeds 1-2 (`ctxmap generate-scene --size 14x10 --style mixed "
+                      "--robot random`).", md)
         self.assertEqual(md, (self.out / "results.md").read_text())
         # The recordings go once a hall is done; what the report reads stays.
         self.assertFalse((self.out / "halls" / "seed_01" / "rec").exists())
@@ -157,7 +159,7 @@ class Bench(unittest.TestCase):
         self.assertIsNone(f["completeness"])
         self.assertIsNone(f["merged"])
         self.assertAlmostEqual(f["miou"], 0.77)
-        self.assertIn("| 77.0 | 82.0 | 67.0 | - | - | - | - | - | - | - | - | - | - |", md)
+        self.assertIn("| 77.00 | 82.00 | 67.00 | - | - | - | - | - | - | - | - | - | - |", md)
 
     def test_report_only_on_files_written_by_ctxmap(self):
         hall = self.out / "halls" / "demo_hall"
@@ -175,7 +177,7 @@ class Bench(unittest.TestCase):
                            capture_output=True, text=True, timeout=60)
         self.assertEqual(p.returncode, 0, p.stderr)
         self.assertIn("| demo_hall | 20x15 | - | 5 | 2 lasers @ 0.12 m, cam 1.00 m, pitch 6°, fov 80°, k1 -0.05 "
-                      "| 92.6 | 97.3 | 84.3 | - | - | - | - | - |", p.stdout)
+                      "| 92.60 | 97.27 | 84.35 | - | - | - | - | - |", p.stdout)
         self.assertIn("| 40.0 | 8.00 | 500 |", p.stdout)
         f = self.results()["halls"][0]["rows"]["full"]
         self.assertEqual(len(f["classes"]), 13)
