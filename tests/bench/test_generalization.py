@@ -111,6 +111,12 @@ class Bench(unittest.TestCase):
         self.bench("--seeds", "1", "--size", "20x20")
         self.assertEqual(self.calls(), ["generate-scene", "simulate", "run", "run"])
         self.assertEqual(self.results()["halls"][0]["size_m"], [20.0, 20.0])
+        # Another build is another measurement.
+        other = self.tmp / "other_ctxmap"
+        other.write_text(FAKE.read_text() + "# rebuilt\n")
+        other.chmod(0o755)
+        self.bench("--seeds", "1", "--size", "20x20", "--ctxmap", str(other))
+        self.assertEqual(self.calls(), ["generate-scene", "simulate", "run", "run"])
 
     def test_interrupted_run_resumes_and_says_so(self):
         self.bench("--seeds", "1", "--rows", "full", "--keep")
