@@ -167,11 +167,11 @@ class Bench(unittest.TestCase):
         self.assertAlmostEqual(f["miou"], 0.77)
         self.assertIn("| 77.00 | 82.00 | 67.00 | - | - | - | - | - | - | - | - | - | - |", md)
 
-    def test_report_only_on_files_written_by_ctxmap(self):
+    def demo_hall_dir(self, metrics):
         hall = self.out / "halls" / "demo_hall"
         (hall / "full").mkdir(parents=True)
         (hall / "rec_info" / "gt").mkdir(parents=True)
-        shutil.copy(DATA / "demo_hall" / "metrics_old_build.json", hall / "full" / "metrics.json")
+        shutil.copy(DATA / "demo_hall" / metrics, hall / "full" / "metrics.json")
         shutil.copy(DATA / "demo_hall" / "recording.yaml", hall / "rec_info" / "recording.yaml")
         shutil.copy(ROOT / "scenes" / "demo_hall.yaml", hall / "rec_info" / "gt" / "scene.yaml")
         (hall / "rec_info" / "gt" / "poses.csv").write_text(
@@ -182,12 +182,24 @@ class Bench(unittest.TestCase):
         p = subprocess.run([sys.executable, str(SCRIPT), "--report-only", str(self.out)],
                            capture_output=True, text=True, timeout=60)
         self.assertEqual(p.returncode, 0, p.stderr)
+        return p
+
+    def test_report_only_on_files_written_by_ctxmap(self):
+        p = self.demo_hall_dir("metrics_old_build.json")
         self.assertIn("| demo_hall | 20x15 | - | 5 | 2 lasers @ 0.12 m, cam 1.00 m, pitch 6°, fov 80°, k1 -0.05 "
                       "| 92.60 | 97.27 | 84.35 | - | - | - | - | - |", p.stdout)
         self.assertIn("| 40.0 | 8.00 | 500 |", p.stdout)
         f = self.results()["halls"][0]["rows"]["full"]
         self.assertEqual(len(f["classes"]), 13)
         self.assertAlmostEqual({c["name"]: c["pq"] for c in f["classes"]}["box"], 0.7532467532467532)
+
+    def test_report_on_the_keys_of_issue_14(self):
+        # metrics.json of the demo hall's full run (oracle VLM) with map completeness, instance
+        # counts and ATE, as ctxmap run wrote it.
+        p = self.demo_hall_dir("metrics_issue14.json")
+        self.assertIn("| 92.60 | 97.27 | 84.35 | - | - | - | 6 | 3 | 0.746 | 0.986 | transfer station 0.348 "
+                      "| 0.007 | 0.023 | 40.0 | 8.00 | 500 |", p.stdout)
+        self.assertIn("| tool cabinet | 100.00 | 100.00 | 1 | - | - | 0 | 0.424 | 0.424 | 1 |", p.stdout)
 
     def test_bad_arguments_fail_in_one_line(self):
         for args in (["--seeds", "5-2"], ["--size", "big"], ["--rows", "full,nope"], ["--seeds", ""]):
