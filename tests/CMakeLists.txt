@@ -73,12 +73,17 @@ foreach(t test_reasoning test_pipeline test_install)
 endforeach()
 
 # bench/generalization (a Python script, standard library only): its orchestration against a fake
-# ctxmap and its report on files written by ctxmap (tests/bench).
+# ctxmap, its report on files written by ctxmap, and the real ctxmap on a tiny hall (tests/bench).
 find_package(Python3 3.9 COMPONENTS Interpreter)
 if(Python3_Interpreter_FOUND)
   add_test(NAME bench_generalization
-           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/bench/test_generalization.py)
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/bench/test_generalization.py Bench)
   set_tests_properties(bench_generalization PROPERTIES TIMEOUT 300 LABELS bench)
+  # The real ctxmap on one 14 x 10 m generated hall (about 30 s).
+  add_test(NAME bench_generalization_tiny_hall
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/bench/test_generalization.py TinyHall)
+  set_tests_properties(bench_generalization_tiny_hall PROPERTIES TIMEOUT 600 LABELS bench
+                       ENVIRONMENT "CTXMAP_BINARY=$<TARGET_FILE:ctxmap>")
 else()
   message(WARNING "python3 not found: the bench_generalization test is not registered")
 endif()

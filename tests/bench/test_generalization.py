@@ -210,5 +210,32 @@ class Bench(unittest.TestCase):
             self.assertTrue(p.stderr.startswith("generalization: "), p.stderr)
 
 
+@unittest.skipUnless(os.environ.get("CTXMAP_BINARY"), "needs CTXMAP_BINARY (the ctest entry sets it)")
+class TinyHall(unittest.TestCase):
+    """The real ctxmap on one small generated hall, full row: the interfaces the script relies on."""
+
+    def test_one_generated_hall_end_to_end(self):
+        with tempfile.TemporaryDirectory(prefix="ctxmap-bench-tiny-") as tmp:
+            out = Path(tmp) / "out"
+            p = subprocess.run([sys.executable, str(SCRIPT), "--ctxmap", os.environ["CTXMAP_BINARY"],
+                                "--out", str(out), "--seeds", "1", "--size", "14x10", "--rows", "full"],
+                               capture_output=True, text=True, timeout=600)
+            self.assertEqual(p.returncode, 0, p.stderr + p.stdout)
+            h = json.loads((out / "results.json").read_text())["halls"][0]
+            self.assertEqual(h["size_m"], [14.0, 10.0])
+            self.assertGreater(h["objects"], 0)
+            self.assertGreater(h["route_m"], 5.0)
+            self.assertIn(h["robot"]["lasers"], (1, 2))
+            f = h["rows"]["full"]
+            for key in ("miou", "macc", "pq", "completeness", "completeness_true_poses"):
+                self.assertTrue(0.0 <= f[key] <= 1.0, key)
+            for key in ("merged", "split"):
+                self.assertGreaterEqual(f[key], 0, key)
+            self.assertGreaterEqual(f["ate_max"], f["ate_rmse"])
+            self.assertGreater(f["cpu_s"], 0.0)
+            self.assertGreater(f["peak_rss_kb"], 10 * 1024)
+            self.assertFalse((out / "halls" / "seed_01" / "rec").exists())
+
+
 if __name__ == "__main__":
     unittest.main()
