@@ -111,6 +111,12 @@ class Bench(unittest.TestCase):
         self.bench("--seeds", "1", "--size", "20x20")
         self.assertEqual(self.calls(), ["generate-scene", "simulate", "run", "run"])
         self.assertEqual(self.results()["halls"][0]["size_m"], [20.0, 20.0])
+        # A moved output directory resumes.
+        moved = self.tmp / "moved"
+        self.out.rename(moved)
+        self.bench("--seeds", "1", "--size", "20x20", "--out", str(moved))
+        self.assertEqual(self.calls(), [])
+        self.out = moved
         # Another build is another measurement.
         other = self.tmp / "other_ctxmap"
         other.write_text(FAKE.read_text() + "# rebuilt\n")
