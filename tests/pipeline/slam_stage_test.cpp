@@ -113,7 +113,7 @@ std::vector<slam::LaserFrame> wall_frames(SlamStageOptions& options) {
     frames[i].stamp_ns = 100'000'000LL * i;
     frames[i].odom = {0.1 * i, 0, 0};
     for (int b = -10; b <= 10; ++b)
-      frames[i].endpoints.push_back({core::Vec2(2.0, 0.1 * b), core::Vec2::Zero(), 0, b + 10});
+      frames[i].add_endpoint({core::Vec2(2.0, 0.1 * b), core::Vec2::Zero(), 0, b + 10});
     truth.push_back({i, frames[i].stamp_ns, frames[i].odom});
   }
   options.source = PoseSource::kOracle;

@@ -53,7 +53,7 @@ TEST(OccupancyGrid, SingleBeamMarksHitFreeAndUnknown) {
   f.index = 7;
   // The laser sits 0.2 m ahead of base_link; the robot stands at (1.02, 1) facing +y.
   const Vec2 origin(0.2, 0.0);
-  f.endpoints.push_back({Vec2(2.0 + 0.21, 0.012), origin, 1, 0});  // 2 m ahead of the laser
+  f.add_endpoint({Vec2(2.0 + 0.21, 0.012), origin, 1, 0});  // 2 m ahead of the laser
   const std::vector<Pose2> poses{{1.02, 1.0, std::numbers::pi / 2}};
   const OccupancyGrid g = build_occupancy_grid({f}, at_poses(poses), cfg);
 
@@ -92,9 +92,9 @@ TEST(OccupancyGrid, LongAndNoReturnBeamsAddFreeSpaceOnly) {
   cfg.free_threshold = 0.45;
   cfg.max_range = 3.0;
   LaserFrame f;
-  f.endpoints.push_back({Vec2(5.0, 0.0), Vec2::Zero(), 0, 0});  // beyond max_range: no hit
-  f.endpoints.push_back({Vec2(0.012, -1.013), Vec2::Zero(), 0, 1});
-  f.no_return.emplace_back(Vec2(0.0, 1.0), Vec2::Zero());
+  f.add_endpoint({Vec2(5.0, 0.0), Vec2::Zero(), 0, 0});  // beyond max_range: no hit
+  f.add_endpoint({Vec2(0.012, -1.013), Vec2::Zero(), 0, 1});
+  f.add_no_return(Vec2(0.0, 1.0), Vec2::Zero());
   const OccupancyGrid g = build_occupancy_grid({f}, at_poses({{}}), cfg);
   EXPECT_EQ(state_at(g, {2.9, 0.01}), CellState::kFree);
   EXPECT_EQ(state_at(g, {3.2, 0.01}), CellState::kUnknown);
@@ -140,7 +140,7 @@ TEST(OccupancyGrid, RectangleRoomFromSimulatedScans) {
     for (int b = 0; b < 720; ++b) {
       const double a = b * std::numbers::pi / 360;
       const Vec2 w = cast(o, Vec2(std::cos(a), std::sin(a)));
-      f.endpoints.push_back({poses[i].inverse().apply(w), laser, 0, b});
+      f.add_endpoint({poses[i].inverse().apply(w), laser, 0, b});
     }
     frames.push_back(f);
   }
@@ -212,7 +212,7 @@ TEST(OccupancyGrid, DemoHallWithTruePosesMatchesTrueOccupancy) {
   std::size_t beams = 0;
   for (const auto& f : frames) {
     poses.push_back({f.index, f.stamp_ns, rec.ground_truth()->poses.at(row_of.at(f.index))});
-    beams += f.endpoints.size() + f.no_return.size();
+    beams += f.endpoints().size() + f.no_return().size();
   }
   const OccupancyGridConfig cfg;
   const auto t0 = std::chrono::steady_clock::now();

@@ -168,7 +168,7 @@ OccupancyGrid covering_grid(const std::vector<LaserFrame>& frames,
   };
   for (std::size_t i = 0; i < frames.size(); ++i) {
     extend(tf[i].apply(Vec2::Zero()));
-    for (const auto& e : frames[i].endpoints) {
+    for (const auto& e : frames[i].endpoints()) {
       const Vec2 d = e.point - e.origin;
       const double r2 = d.squaredNorm();
       const Vec2 end = r2 > max_range2 ? Vec2(e.origin + d * (max_range / std::sqrt(r2))) : e.point;
@@ -227,7 +227,7 @@ OccupancyGrid build_occupancy_grid(const std::vector<LaserFrame>& frames,
     const LaserFrame& f = frames[i];
     const FrameTransform& t = tf[i];
     const std::int32_t s = static_cast<std::int32_t>(i);
-    for (const auto& e : f.endpoints) {
+    for (const auto& e : f.endpoints()) {
       if ((e.point - e.origin).squaredNorm() > max_range2) continue;
       const Vec2 p = t.apply(e.point);
       const Vec2 g = to_grid(p);
@@ -248,7 +248,7 @@ OccupancyGrid build_occupancy_grid(const std::vector<LaserFrame>& frames,
       if (!clip(a, b, w, h, clipped)) return;
       trace(a, b, w, end_free || clipped, free_cell);
     };
-    for (const auto& e : f.endpoints) {
+    for (const auto& e : f.endpoints()) {
       const Vec2 d = e.point - e.origin;
       const double r2 = d.squaredNorm();
       const Vec2 a = to_grid(t.apply(e.origin));
@@ -258,7 +258,7 @@ OccupancyGrid build_occupancy_grid(const std::vector<LaserFrame>& frames,
         free_ray(a, to_grid(t.apply(e.point)), false);
       }
     }
-    for (const auto& [dir, origin] : f.no_return) {
+    for (const auto& [dir, origin] : f.no_return()) {
       const Vec2 a = to_grid(t.apply(origin));
       const Vec2 b = to_grid(t.apply(origin) + t.rotate(dir.normalized()) * max_range);
       free_ray(a, b, true);

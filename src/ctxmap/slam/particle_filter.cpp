@@ -17,9 +17,9 @@ std::vector<core::Vec2> thin_points(const LaserFrame& frame, double voxel, doubl
                                     double max_range) {
   std::vector<core::Vec2> out;
   std::unordered_set<std::uint64_t> seen;
-  out.reserve(frame.endpoints.size());
+  out.reserve(frame.beam_count());
   const double inv = 1.0 / voxel;
-  for (const BeamEndpoint& e : frame.endpoints) {
+  for (const BeamEndpoint& e : frame.endpoints()) {
     const double r = (e.point - e.origin).norm();
     if (r < min_range || r > max_range) continue;
     const auto ix = static_cast<std::int64_t>(std::floor(e.point.x() * inv));
