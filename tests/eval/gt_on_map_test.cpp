@@ -147,6 +147,37 @@ TEST(GroundTruthLabels, BeamHitsSettleOverlaps) {
   EXPECT_THROW(ground_truth_labels(map_pts, gt, map_from_world, 0.10, hits, 0.0), core::Error);
 }
 
+// The filter drops the hits that cannot change a label (near points of one footprint, or near
+// no point) and keeps those near points between touching objects: same labels, fewer hits.
+TEST(GroundTruthLabels, HitFilterKeepsTheHitsThatDecide) {
+  io::GroundTruth gt;
+  gt.objects = {square(1, "forklift", 0, 0, 2, 2), square(2, "pallet", 1, 0, 2, 2),
+                square(3, "box", 10, 0, 11, 1)};
+  const core::Pose2 map_from_world{1.0, 0.0, 0.3};
+  const std::vector<core::Vec2> pts = {{1.2, 1.0}, {1.5, 0.5}, {10.5, 0.5}, {0.5, 0.5}};
+  std::vector<core::Vec2> map_pts;
+  for (const auto& p : pts) map_pts.push_back(map_from_world.apply(p));
+  const std::vector<BeamHit> hits = {
+      {{1.21, 1.0}, 2},  {{1.2, 1.03}, 2}, {{1.19, 0.99}, 1},  // near point 0 (two candidates)
+      {{1.5, 0.52}, 1},  {{1.48, 0.5}, 2},                     // near point 1 (two candidates)
+      {{10.5, 0.51}, 2}, {{0.5, 0.52}, 2},                     // near points of one footprint
+      {{5.0, 5.0}, 1},                                         // near no point
+  };
+  const HitFilter filter(map_pts, gt, map_from_world, 0.10, 0.05);
+  ASSERT_TRUE(filter.any());
+  std::vector<BeamHit> kept;
+  for (const auto& h : hits)
+    if (filter.keep(h.p_world)) kept.push_back(h);
+  EXPECT_EQ(kept.size(), 5u);
+  const auto all = ground_truth_labels(map_pts, gt, map_from_world, 0.10, hits, 0.05);
+  const auto some = ground_truth_labels(map_pts, gt, map_from_world, 0.10, kept, 0.05);
+  ASSERT_EQ(all.size(), some.size());
+  for (std::size_t i = 0; i < all.size(); ++i) EXPECT_EQ(all[i].instance, some[i].instance) << i;
+  EXPECT_EQ(all[0].instance, 2);  // the hits decided it: the filter must have kept them
+  // Points of single footprints only: no hit matters.
+  EXPECT_FALSE(HitFilter({map_pts[2], map_pts[3]}, gt, map_from_world, 0.10, 0.05).any());
+}
+
 TEST(GroundTruthLabels, ObjectsWithoutFootprintUseTheirBox) {
   io::GroundTruth gt;
   io::GtObject o;

@@ -125,6 +125,22 @@ struct ShapeGrid {
   }
 };
 
+std::int64_t hit_cell(const core::Vec2& q, double radius, int dx, int dy) {
+  return association::cell_key(cell_of(q.x(), radius) + dx, cell_of(q.y(), radius) + dy);
+}
+
+// Shapes among `near` that p may belong to (inside, or outside by at most the tolerance).
+int candidate_count(const core::Vec2& p, const std::vector<int>& near,
+                    const std::vector<Shape>& shapes, double tolerance_m) {
+  int n = 0;
+  for (int k : near) {
+    const Shape& s = shapes[static_cast<std::size_t>(k)];
+    if ((p.array() < s.lo.array()).any() || (p.array() > s.hi.array()).any()) continue;
+    n += signed_distance(p, s.polygon) <= tolerance_m;
+  }
+  return n;
+}
+
 // Beam endpoints in the map frame, bucketed by the hit radius: a point looks at the 3 x 3 cells
 // around its own.
 class HitIndex {
@@ -153,7 +169,7 @@ class HitIndex {
 
  private:
   std::int64_t key(const core::Vec2& q, int dx, int dy) const {
-    return association::cell_key(cell_of(q.x(), radius_) + dx, cell_of(q.y(), radius_) + dy);
+    return hit_cell(q, radius_, dx, dy);
   }
   const std::vector<BeamHit>& hits_;
   double radius_;
@@ -219,6 +235,29 @@ std::vector<GtPointLabel> ground_truth_labels(const std::vector<core::Vec2>& map
     labels[i] = {false, best->object->id, best->object->class_name, best->object->movability};
   }
   return labels;
+}
+
+HitFilter::HitFilter(const std::vector<core::Vec2>& map_points, const io::GroundTruth& gt,
+                     const core::Pose2& map_from_world, double tolerance_m, double hit_radius_m)
+    : map_from_world_(map_from_world), radius_(hit_radius_m) {
+  if (!(hit_radius_m > 0.0))
+    throw core::Error("ground truth on the map: beam hit radius must be positive");
+  const std::vector<Shape> shapes = map_shapes(gt, map_from_world, tolerance_m);
+  const ShapeGrid grid(shapes);
+  for (const core::Vec2& p : map_points) {
+    if (!p.allFinite()) continue;
+    const std::vector<int>* near = grid.near(p);
+    if (!near || candidate_count(p, *near, shapes, tolerance_m) < 2) continue;
+    // The cells HitIndex::count_near looks at for p.
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy) cells_.insert(hit_cell(p, radius_, dx, dy));
+  }
+}
+
+bool HitFilter::keep(const core::Vec2& p_world) const {
+  // The same expression as HitIndex's, so a hit on a cell border falls on the same side.
+  const core::Vec2 m = map_from_world_.apply(p_world);
+  return m.allFinite() && cells_.count(hit_cell(m, radius_, 0, 0)) > 0;
 }
 
 }  // namespace ctxmap::eval

@@ -3,7 +3,9 @@
 // and every map point labelled with the object it belongs to, so that the semantic map can be
 // scored point by point (semantic_metrics.hpp).
 
+#include <cstdint>
 #include <string>
+#include <unordered_set>
 #include <vector>
 
 #include "ctxmap/core/geometry.hpp"
@@ -57,5 +59,23 @@ std::vector<GtPointLabel> ground_truth_labels(const std::vector<core::Vec2>& map
                                               const core::Pose2& map_from_world, double tolerance_m,
                                               const std::vector<BeamHit>& hits = {},
                                               double hit_radius_m = 0.05);
+
+// The beam hits that can change a label of ground_truth_labels(map_points, gt, map_from_world,
+// tolerance_m, hits, hit_radius_m): those within the 3 x 3 hit cells around a map point with two
+// or more candidate objects. Labels from only the hits it keeps are the same as from all of them,
+// and a long route's hits run into the millions (tens of bytes each, plus their index), while
+// points between touching objects are few.
+class HitFilter {
+ public:
+  HitFilter(const std::vector<core::Vec2>& map_points, const io::GroundTruth& gt,
+            const core::Pose2& map_from_world, double tolerance_m, double hit_radius_m = 0.05);
+  bool any() const { return !cells_.empty(); }  // false: no hit matters
+  bool keep(const core::Vec2& p_world) const;
+
+ private:
+  core::Pose2 map_from_world_;
+  double radius_;
+  std::unordered_set<std::int64_t> cells_;
+};
 
 }  // namespace ctxmap::eval

@@ -13,8 +13,10 @@
 namespace ctxmap::pipeline {
 
 // Every beam endpoint of the recording that hit an object (gt beam id > 0), placed in the world
-// with the true poses; empty when the recording has no beam ids or no true poses.
-std::vector<eval::BeamHit> beam_hits(const io::Recording& rec);
+// with the true poses; empty when the recording has no beam ids or no true poses. With a filter,
+// only the hits it keeps.
+std::vector<eval::BeamHit> beam_hits(const io::Recording& rec,
+                                     const eval::HitFilter* filter = nullptr);
 
 // eval::ground_truth_labels for map points in the frame of `estimate` (the run's poses, one per
 // recording frame), with the recording's beam hits settling overlapping footprints. tolerance_m:
