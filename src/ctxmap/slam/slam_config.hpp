@@ -6,6 +6,7 @@
 #include <string>
 
 #include "ctxmap/core/config_fields.hpp"
+#include "ctxmap/slam/scan_placement.hpp"
 
 namespace ctxmap::slam {
 
@@ -31,7 +32,8 @@ struct SlamConfig {
   double likelihood_gain = 3.0;  // weights = exp(l / (gain * particles)): GMapping's obsSigmaGain
   double resample_threshold = 0.5;  // resample when Neff < threshold * particles
   std::uint64_t seed = 1;
-  int threads = 0;  // 0 = all hardware threads
+  int threads = 0;                // 0 = all hardware threads
+  ScanPlacementConfig placement;  // the scans between integrated ones
 };
 
 template <class V>
@@ -72,6 +74,7 @@ void visit_fields(V& v, SlamConfig& c) {
           in_range(0.0, 1.0));
   v.field("seed", c.seed, "random seed of the motion sampling");
   v.field("threads", c.threads, "worker threads; 0 = all hardware threads", at_least(0));
+  v.section("placement", c.placement, "placement of the scans between integrated ones");
 }
 
 }  // namespace ctxmap::slam
