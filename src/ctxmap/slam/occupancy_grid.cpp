@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <string>
 
 #include "ctxmap/core/error.hpp"
@@ -114,6 +115,22 @@ OccupancyGrid::OccupancyGrid(double origin_x, double origin_y, double resolution
   sum_y_.assign(n, 0.0);
   first_frame_.assign(n, -1);
   first_laser_.assign(n, -1);
+  hit_frames_.assign(n, 0);
+  pass_frames_.assign(n, 0);
+}
+
+void OccupancyGrid::set_keep_rule(int min_hits, double hit_fraction) {
+  keep_min_hits_ = min_hits;
+  keep_hit_fraction_ = hit_fraction;
+}
+
+void OccupancyGrid::count_observation(std::size_t cell, bool hit) {
+  std::uint16_t& n = hit ? hit_frames_[cell] : pass_frames_[cell];
+  if (n == std::numeric_limits<std::uint16_t>::max()) {
+    hit_frames_[cell] /= 2;
+    pass_frames_[cell] /= 2;
+  }
+  ++n;
 }
 
 void OccupancyGrid::world_to_cell(const Vec2& p, int& cx, int& cy) const {
@@ -134,6 +151,9 @@ CellState OccupancyGrid::state(int cx, int cy) const {
   if (!observed_[i]) return CellState::kUnknown;
   const double p = 1.0 - 1.0 / (1.0 + std::exp(static_cast<double>(log_odds_[i])));
   if (p >= occupied_threshold_) return CellState::kOccupied;
+  const int h = hit_frames_[i];
+  if (keep_min_hits_ > 0 && h >= keep_min_hits_ && h >= keep_hit_fraction_ * (h + pass_frames_[i]))
+    return CellState::kOccupied;
   if (p <= free_threshold_) return CellState::kFree;
   return CellState::kUnknown;
 }
@@ -220,6 +240,8 @@ OccupancyGrid build_occupancy_grid(const std::vector<LaserFrame>& frames,
   const float miss = static_cast<float>(cfg.log_odds_miss);
   const float lmin = static_cast<float>(cfg.log_odds_min);
   const float lmax = static_cast<float>(cfg.log_odds_max);
+  const double guard = cfg.clear_guard;
+  grid.set_keep_rule(cfg.keep_min_hits, cfg.keep_hit_fraction);
   // Same arithmetic as world_to_cell, so a point on a cell border lands in the same cell.
   auto to_grid = [&](const Vec2& p) { return Vec2((p.x() - ox) / res, (p.y() - oy) / res); };
 
@@ -235,6 +257,7 @@ OccupancyGrid build_occupancy_grid(const std::vector<LaserFrame>& frames,
       if (stamp[c] != s) {
         stamp[c] = s;
         lo_odds[c] = std::min(lo_odds[c] + hit, lmax);
+        grid.count_observation(c, true);
       }
       grid.add_endpoint(c, p, f.index, e.laser);
     }
@@ -242,6 +265,7 @@ OccupancyGrid build_occupancy_grid(const std::vector<LaserFrame>& frames,
       if (stamp[c] == s) return;
       stamp[c] = s;
       lo_odds[c] = std::max(lo_odds[c] + miss, lmin);
+      grid.count_observation(c, false);
     };
     auto free_ray = [&](Vec2 a, Vec2 b, bool end_free) {
       bool clipped = false;
@@ -254,8 +278,9 @@ OccupancyGrid build_occupancy_grid(const std::vector<LaserFrame>& frames,
       const Vec2 a = to_grid(t.apply(e.origin));
       if (r2 > max_range2) {
         free_ray(a, to_grid(t.apply(e.origin + d * (max_range / std::sqrt(r2)))), true);
-      } else {
-        free_ray(a, to_grid(t.apply(e.point)), false);
+      } else if (r2 > guard * guard) {
+        const double shorten = 1.0 - guard / std::sqrt(r2);
+        free_ray(a, to_grid(t.apply(e.origin + d * shorten)), false);
       }
     }
     for (const auto& [dir, origin] : f.no_return) {

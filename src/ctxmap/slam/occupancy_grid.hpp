@@ -30,6 +30,18 @@ struct OccupancyGridConfig {
   double margin = 1.0;               // [m] around the endpoints and laser origins
   double occupied_threshold = 0.65;  // probability at or above which a cell is occupied
   double free_threshold = 0.35;      // probability at or below which a cell is free
+  // What the laser saw stays in the map (docs/slam.md, "The occupancy grid"). A beam does not
+  // clear the cells within clear_guard of its endpoint: there the surface it hit crosses cells at
+  // an angle, and range noise and centimetre pose errors put the endpoints of other scans.
+  double clear_guard = 0.1;  // [m]
+  // The clamped log-odds remember the last dozen observations of a cell only; a thin, low or
+  // porous object (rack upright, pallet block, barrier rail) seen from many viewpoints is hit by
+  // a share of the frames that see its cell, and passed by the others' rays. Such a cell is
+  // occupied whatever the order of the observations when at least keep_min_hits frames hit it and
+  // they are at least keep_hit_fraction of the frames that observed it (hit or passed); an object
+  // that was removed is passed ever after, its fraction falls, and it is cleared.
+  int keep_min_hits = 3;
+  double keep_hit_fraction = 0.2;
 };
 
 template <class V>
@@ -52,6 +64,13 @@ void visit_fields(V& v, OccupancyGridConfig& c) {
   v.field("free_threshold", c.free_threshold, "probability at or below which a cell is free",
           probability);
   v.rule("occupied_threshold", c.occupied_threshold > c.free_threshold, "must be > free_threshold");
+  v.field("clear_guard", c.clear_guard,
+          "[m] a beam clears no cell within this distance of its endpoint", at_least(0.0));
+  v.field("keep_min_hits", c.keep_min_hits,
+          "frames that must hit a cell before its hit fraction can keep it occupied", at_least(1));
+  v.field("keep_hit_fraction", c.keep_hit_fraction,
+          "a cell hit by at least this fraction of the frames observing it stays occupied",
+          core::Bounds{.lo = 0.0, .hi = 1.0, .lo_open = true});
 }
 
 // core::validate(c): throws core::Error naming the offending field.
@@ -73,6 +92,8 @@ class OccupancyGrid {
   // An all-unknown grid. occupied/free thresholds are probabilities.
   OccupancyGrid(double origin_x, double origin_y, double resolution, int width, int height,
                 double occupied_threshold = 0.65, double free_threshold = 0.35);
+  // Enables the hit-fraction rule (OccupancyGridConfig::keep_min_hits, keep_hit_fraction).
+  void set_keep_rule(int min_hits, double hit_fraction);
 
   double origin_x() const { return origin_x_; }
   double origin_y() const { return origin_y_; }
@@ -95,8 +116,15 @@ class OccupancyGrid {
   double probability(int cx, int cy) const;
   bool observed(int cx, int cy) const { return observed_[index(cx, cy)] != 0; }
   int hits(int cx, int cy) const { return hits_[index(cx, cy)]; }
-  // Unknown when never observed or between the thresholds.
+  // Frames that ended a beam in the cell, and frames whose beams only passed it (saturating:
+  // both are halved together, which keeps their ratio).
+  int hit_frames(int cx, int cy) const { return hit_frames_[index(cx, cy)]; }
+  int pass_frames(int cx, int cy) const { return pass_frames_[index(cx, cy)]; }
+  // Occupied when the log-odds reach the occupied threshold or the hit-fraction rule holds; free
+  // at or below the free threshold unless the rule holds; unknown when never observed or between.
   CellState state(int cx, int cy) const;
+  // One frame's observation of a cell for the hit-fraction rule (not the log-odds).
+  void count_observation(std::size_t cell, bool hit);
 
   // Raw per-cell arrays, row-major with cy as the row (index()).
   std::vector<float>& log_odds_data() { return log_odds_; }
@@ -122,6 +150,9 @@ class OccupancyGrid {
   std::vector<std::int32_t> hits_;
   std::vector<double> sum_x_, sum_y_;
   std::vector<std::int32_t> first_frame_, first_laser_;
+  std::vector<std::uint16_t> hit_frames_, pass_frames_;
+  int keep_min_hits_ = 0;  // 0: the rule is off
+  double keep_hit_fraction_ = 1.0;
 };
 
 // Ray-traces every beam of frames[i] from poses[i] (map pose of base_link; same order and size as
@@ -129,7 +160,8 @@ class OccupancyGrid {
 // plus the margin, aligned to multiples of the resolution; no-return beams do not enlarge it (one
 // open door would otherwise add max_range in every direction) and are clipped to it. Within one
 // frame each cell is updated once, hits first: rays grazing a wall do not erase the cells that
-// other beams of the same scan hit. Deterministic (frames are inserted in order).
+// other beams of the same scan hit; a beam clears no cell within clear_guard of its endpoint.
+// Deterministic (frames are inserted in order).
 OccupancyGrid build_occupancy_grid(const std::vector<LaserFrame>& frames,
                                    const core::Trajectory& poses,
                                    const OccupancyGridConfig& config);
