@@ -9,6 +9,7 @@
 #include <numbers>
 
 #include "ctxmap/core/error.hpp"
+#include "ctxmap/core/rng.hpp"
 #include "ctxmap/io/recording.hpp"
 #include "ctxmap/sim/occupancy_truth.hpp"
 #include "ctxmap/sim/scene.hpp"
@@ -184,6 +185,153 @@ TEST(OccupancyGrid, RectangleRoomFromSimulatedScans) {
   EXPECT_EQ(static_cast<int>(gm.size()), occupied);
   for (const auto& p : gm)
     EXPECT_NEAR(std::max(std::abs(p.p.x()) - X, std::abs(p.p.y()) - Y), 0.0, g.resolution());
+}
+
+// Casts a ray from o along the unit direction d against a disk (centre c, radius rad) and a ring
+// wall of radius ring around c; returns the nearer hit.
+Vec2 cast_post_and_ring(const Vec2& o, const Vec2& d, const Vec2& c, double rad, double ring) {
+  const Vec2 oc = o - c;
+  const double b = oc.dot(d), q = oc.squaredNorm();
+  const double disc = b * b - (q - rad * rad);
+  if (disc >= 0 && -b - std::sqrt(disc) > 0) return o + (-b - std::sqrt(disc)) * d;
+  return o + (-b + std::sqrt(b * b - (q - ring * ring))) * d;
+}
+
+// A 1.4 cm rod (a barrier rail, a rack's bracing seen edge-on) in the middle of one 5 cm cell,
+// scanned at 1 deg beam spacing: 10 frames from 1.5 m whose beams hit it, then 40 from 6 m around
+// it where one beam in five ends on the rod and the others pass 1.7 cm beside it, through its cell.
+struct RodScene {
+  Vec2 centre{0.025, 0.025};  // the middle of cell [0, 0.05)^2
+  std::vector<LaserFrame> frames;
+  core::Trajectory poses;
+};
+RodScene rod_scene() {
+  RodScene scene;
+  for (int k = 0; k < 50; ++k) {
+    const double phi = 2.0 * std::numbers::pi * k / 25.0;
+    const double range = k < 10 ? 1.5 : 6.0;
+    const double lateral = k < 10 || k % 5 == 4 ? 0.0 : (k % 2 ? 0.017 : -0.017);
+    const Vec2 pos = scene.centre + range * Vec2(std::cos(phi), std::sin(phi));
+    const Pose2 pose{pos.x(), pos.y(), phi + std::numbers::pi};
+    LaserFrame f;
+    f.index = k;
+    const double step = std::numbers::pi / 180.0;
+    for (int b = -30; b <= 30; ++b) {
+      const double a = pose.theta + b * step + lateral / range;
+      const Vec2 w =
+          cast_post_and_ring(pos, Vec2(std::cos(a), std::sin(a)), scene.centre, 0.007, 8.0);
+      f.endpoints.push_back({pose.inverse().apply(w), Vec2::Zero(), 0, b + 30});
+    }
+    scene.frames.push_back(f);
+    scene.poses.push_back({k, 0, pose});
+  }
+  return scene;
+}
+
+TEST(OccupancyGrid, ThinRodHitByAFewFramesStaysOccupied) {
+  const RodScene scene = rod_scene();
+  const OccupancyGrid g = build_occupancy_grid(scene.frames, scene.poses, {});
+  const Cell c = cell_of(g, scene.centre);
+  const int hit = g.hit_frames(c.x, c.y), passed = g.pass_frames(c.x, c.y);
+  EXPECT_EQ(hit, 18);
+  EXPECT_EQ(passed, 32);
+  EXPECT_EQ(g.state(c.x, c.y), CellState::kOccupied);
+  // Without the rule the passes would carve the rod out.
+  OccupancyGridConfig log_odds_only;
+  log_odds_only.keep_min_hits = 1000;
+  const OccupancyGrid old = build_occupancy_grid(scene.frames, scene.poses, log_odds_only);
+  EXPECT_NE(old.state(c.x, c.y), CellState::kOccupied);
+  // Only the rod's cell: the rays beside it leave the cells around it free.
+  int occupied_near = 0;
+  for (int dy = -3; dy <= 3; ++dy)
+    for (int dx = -3; dx <= 3; ++dx)
+      occupied_near += g.state(c.x + dx, c.y + dy) == CellState::kOccupied;
+  EXPECT_EQ(occupied_near, 1);
+  EXPECT_EQ(g.state(c.x + 2, c.y), CellState::kFree);
+}
+
+TEST(OccupancyGrid, RemovedObjectIsClearedBySeeingThroughIt) {
+  // A box face at x = 2.02 seen by 6 frames, then the box is gone and 40 frames see the wall at
+  // x = 4.02 through where it stood.
+  std::vector<LaserFrame> frames;
+  core::Trajectory poses;
+  for (int k = 0; k < 46; ++k) {
+    const double face = k < 6 ? 2.02 : 4.02;
+    const Pose2 pose{0.0, 0.1 * std::sin(k), 0.05 * std::cos(k)};
+    LaserFrame f;
+    f.index = k;
+    for (int b = -40; b <= 40; ++b) {
+      const double a = pose.theta + b * 0.005;
+      const Vec2 d(std::cos(a), std::sin(a));
+      const Vec2 w = pose.translation() + (face - pose.x) / d.x() * d;
+      f.endpoints.push_back({pose.inverse().apply(w), Vec2::Zero(), 0, b + 40});
+    }
+    frames.push_back(f);
+    poses.push_back({k, 0, pose});
+  }
+  const std::vector<LaserFrame> early(frames.begin(), frames.begin() + 6);
+  const core::Trajectory early_poses(poses.begin(), poses.begin() + 6);
+  const OccupancyGrid before = build_occupancy_grid(early, early_poses, {});
+  const OccupancyGrid after = build_occupancy_grid(frames, poses, {});
+  int was = 0, still = 0, freed = 0;
+  for (double y = -0.045; y < 0.05; y += 0.01) {  // the two cells around y = 0
+    was += state_at(before, {2.03, y}) == CellState::kOccupied;
+    still += state_at(after, {2.03, y}) == CellState::kOccupied;
+    freed += state_at(after, {2.03, y}) == CellState::kFree;
+    EXPECT_EQ(state_at(after, {4.03, y}), CellState::kOccupied) << y;
+  }
+  EXPECT_EQ(was, 10);
+  EXPECT_EQ(still, 0);
+  EXPECT_EQ(freed, 10);
+}
+
+TEST(OccupancyGrid, NoisyScansOfAWallDoNotThickenIt) {
+  // A wall face at y = 1.02 scanned from 40 poses along it with 1 cm range noise and centimetre
+  // pose errors (what SLAM leaves): the rule keeps no cell in front of the face that the log-odds
+  // alone would not.
+  core::Rng rng(5);
+  std::vector<LaserFrame> frames;
+  core::Trajectory poses, noisy;
+  for (int k = 0; k < 40; ++k) {
+    const Pose2 pose{0.1 * k, -0.5 - 0.02 * (k % 7), 0.3 * std::sin(0.7 * k)};
+    LaserFrame f;
+    f.index = k;
+    for (int b = -60; b <= 60; ++b) {
+      const double a = pose.theta + std::numbers::pi / 2 + b * 0.01;
+      const Vec2 d(std::cos(a), std::sin(a));
+      const double t = (1.02 - pose.y) / d.y() + 0.01 * rng.normal();
+      f.endpoints.push_back({pose.inverse().apply(pose.translation() + t * d), Vec2::Zero(), 0, b});
+    }
+    frames.push_back(f);
+    poses.push_back({k, 0, pose});
+    noisy.push_back({k,
+                     0,
+                     {pose.x + 0.01 * rng.normal(), pose.y + 0.01 * rng.normal(),
+                      pose.theta + 0.002 * rng.normal()}});
+  }
+  OccupancyGridConfig log_odds_only;
+  log_odds_only.keep_min_hits = 1000;
+  const OccupancyGrid g = build_occupancy_grid(frames, noisy, {});
+  const OccupancyGrid old = build_occupancy_grid(frames, noisy, log_odds_only);
+  int in_front = 0, in_front_old = 0, face = 0, face_cells = 0;
+  for (int cy = 0; cy < g.height(); ++cy)
+    for (int cx = 0; cx < g.width(); ++cx) {
+      const Vec2 c = g.cell_center(cx, cy);
+      if (c.x() < 0.5 || c.x() > 3.5) continue;
+      // More than one cell in front of the face.
+      if (c.y() < 1.02 - 1.5 * g.resolution()) {
+        in_front += g.state(cx, cy) == CellState::kOccupied;
+        in_front_old += old.state(cx, cy) == CellState::kOccupied;
+      }
+      if (std::abs(c.y() - 1.025) < 0.01) {
+        ++face_cells;
+        face += g.state(cx, cy) == CellState::kOccupied;
+      }
+    }
+  EXPECT_EQ(in_front, 0);
+  EXPECT_EQ(in_front_old, 0);
+  EXPECT_EQ(face, face_cells);
+  EXPECT_GT(face_cells, 50);
 }
 
 TEST(OccupancyGrid, GmPointsCsvRoundTrip) {

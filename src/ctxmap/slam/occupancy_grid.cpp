@@ -216,6 +216,102 @@ OccupancyGrid covering_grid(const std::vector<LaserFrame>& frames,
 
 }  // namespace
 
+namespace {
+
+// Inserts the frames into a covering grid: the log-odds with one update per cell and frame (hits
+// first), the frame counts of the hit-fraction rule, and the endpoints.
+class GridBuilder {
+ public:
+  GridBuilder(OccupancyGrid& grid, const OccupancyGridConfig& cfg)
+      : grid_(grid),
+        cfg_(cfg),
+        stamp_(grid.log_odds_data().size(), -1),
+        max_range2_(cfg.max_range * cfg.max_range) {}
+
+  // Every endpoint first, so that the guard below knows all cells that hold one, whatever the
+  // order of the frames.
+  void add_endpoints(const LaserFrame& f, const FrameTransform& t) {
+    for (const auto& e : f.endpoints) {
+      if ((e.point - e.origin).squaredNorm() > max_range2_) continue;
+      const Vec2 p = t.apply(e.point);
+      grid_.add_endpoint(cell_of(to_grid(p)), p, f.index, e.laser);
+    }
+  }
+
+  void insert(const LaserFrame& f, const FrameTransform& t, std::int32_t s) {
+    std::vector<float>& lo = grid_.log_odds_data();
+    for (const auto& e : f.endpoints) {
+      if ((e.point - e.origin).squaredNorm() > max_range2_) continue;
+      const std::size_t c = cell_of(to_grid(t.apply(e.point)));
+      if (stamp_[c] == s) continue;
+      stamp_[c] = s;
+      lo[c] = std::min(lo[c] + static_cast<float>(cfg_.log_odds_hit),
+                       static_cast<float>(cfg_.log_odds_max));
+      grid_.count_observation(c, true);
+    }
+    for (const auto& e : f.endpoints) {
+      const Vec2 d = e.point - e.origin;
+      const double r = d.norm();
+      const Vec2 a = to_grid(t.apply(e.origin));
+      if (r * r > max_range2_) {
+        free_ray(a, to_grid(t.apply(e.origin + d * (cfg_.max_range / r))), true, s, false);
+        continue;
+      }
+      const Vec2 b = to_grid(t.apply(e.point));
+      if (r <= cfg_.clear_guard) {
+        free_ray(a, b, false, s, true);
+        continue;
+      }
+      // Up to the guard every passed cell is cleared; within it only cells no beam ended in, so
+      // the free space in front of a surface is free and its own cells are kept.
+      const Vec2 g = to_grid(t.apply(e.origin + d * (1.0 - cfg_.clear_guard / r)));
+      free_ray(a, g, false, s, false);
+      free_ray(g, b, false, s, true);
+    }
+    for (const auto& [dir, origin] : f.no_return) {
+      const Vec2 a = to_grid(t.apply(origin));
+      const Vec2 b = to_grid(t.apply(origin) + t.rotate(dir.normalized()) * cfg_.max_range);
+      free_ray(a, b, true, s, false);
+    }
+  }
+
+  void finish() {
+    std::vector<std::uint8_t>& observed = grid_.observed_data();
+    for (std::size_t c = 0; c < stamp_.size(); ++c) observed[c] = stamp_[c] >= 0;
+  }
+
+ private:
+  // Same arithmetic as world_to_cell, so a point on a cell border lands in the same cell.
+  Vec2 to_grid(const Vec2& p) const {
+    return {(p.x() - grid_.origin_x()) / grid_.resolution(),
+            (p.y() - grid_.origin_y()) / grid_.resolution()};
+  }
+  std::size_t cell_of(const Vec2& g) const {
+    return static_cast<std::size_t>(g.y()) * grid_.width() + static_cast<std::size_t>(g.x());
+  }
+  void free_ray(Vec2 a, Vec2 b, bool end_free, std::int32_t s, bool spare_hit_cells) {
+    bool clipped = false;
+    if (!clip(a, b, grid_.width(), grid_.height(), clipped)) return;
+    std::vector<float>& lo = grid_.log_odds_data();
+    const std::vector<std::int32_t>& hits = grid_.hits_data();
+    const float miss = static_cast<float>(cfg_.log_odds_miss);
+    const float lmin = static_cast<float>(cfg_.log_odds_min);
+    trace(a, b, grid_.width(), end_free || clipped, [&](std::size_t c) {
+      if (stamp_[c] == s || (spare_hit_cells && hits[c] > 0)) return;
+      stamp_[c] = s;
+      lo[c] = std::max(lo[c] + miss, lmin);
+      grid_.count_observation(c, false);
+    });
+  }
+
+  OccupancyGrid& grid_;
+  const OccupancyGridConfig& cfg_;
+  std::vector<std::int32_t> stamp_;  // frame that last updated each cell
+  double max_range2_;
+};
+
+}  // namespace
+
 OccupancyGrid build_occupancy_grid(const std::vector<LaserFrame>& frames,
                                    const core::Trajectory& poses, const OccupancyGridConfig& cfg) {
   validate(cfg);
@@ -227,70 +323,13 @@ OccupancyGrid build_occupancy_grid(const std::vector<LaserFrame>& frames,
     const core::Pose2& p = poses[i].pose;
     tf[i] = {std::cos(p.theta), std::sin(p.theta), p.x, p.y};
   }
-  const double max_range = cfg.max_range;
-  const double max_range2 = max_range * max_range;
   OccupancyGrid grid = covering_grid(frames, tf, cfg);
-  const double ox = grid.origin_x(), oy = grid.origin_y(), res = grid.resolution();
-  const int w = grid.width(), h = grid.height();
-
-  std::vector<float>& lo_odds = grid.log_odds_data();
-  // Frame that last updated each cell: one update per cell and frame.
-  std::vector<std::int32_t> stamp(lo_odds.size(), -1);
-  const float hit = static_cast<float>(cfg.log_odds_hit);
-  const float miss = static_cast<float>(cfg.log_odds_miss);
-  const float lmin = static_cast<float>(cfg.log_odds_min);
-  const float lmax = static_cast<float>(cfg.log_odds_max);
-  const double guard = cfg.clear_guard;
   grid.set_keep_rule(cfg.keep_min_hits, cfg.keep_hit_fraction);
-  // Same arithmetic as world_to_cell, so a point on a cell border lands in the same cell.
-  auto to_grid = [&](const Vec2& p) { return Vec2((p.x() - ox) / res, (p.y() - oy) / res); };
-
-  for (std::size_t i = 0; i < frames.size(); ++i) {
-    const LaserFrame& f = frames[i];
-    const FrameTransform& t = tf[i];
-    const std::int32_t s = static_cast<std::int32_t>(i);
-    for (const auto& e : f.endpoints) {
-      if ((e.point - e.origin).squaredNorm() > max_range2) continue;
-      const Vec2 p = t.apply(e.point);
-      const Vec2 g = to_grid(p);
-      const std::size_t c = static_cast<std::size_t>(g.y()) * w + static_cast<std::size_t>(g.x());
-      if (stamp[c] != s) {
-        stamp[c] = s;
-        lo_odds[c] = std::min(lo_odds[c] + hit, lmax);
-        grid.count_observation(c, true);
-      }
-      grid.add_endpoint(c, p, f.index, e.laser);
-    }
-    auto free_cell = [&](std::size_t c) {
-      if (stamp[c] == s) return;
-      stamp[c] = s;
-      lo_odds[c] = std::max(lo_odds[c] + miss, lmin);
-      grid.count_observation(c, false);
-    };
-    auto free_ray = [&](Vec2 a, Vec2 b, bool end_free) {
-      bool clipped = false;
-      if (!clip(a, b, w, h, clipped)) return;
-      trace(a, b, w, end_free || clipped, free_cell);
-    };
-    for (const auto& e : f.endpoints) {
-      const Vec2 d = e.point - e.origin;
-      const double r2 = d.squaredNorm();
-      const Vec2 a = to_grid(t.apply(e.origin));
-      if (r2 > max_range2) {
-        free_ray(a, to_grid(t.apply(e.origin + d * (max_range / std::sqrt(r2)))), true);
-      } else if (r2 > guard * guard) {
-        const double shorten = 1.0 - guard / std::sqrt(r2);
-        free_ray(a, to_grid(t.apply(e.origin + d * shorten)), false);
-      }
-    }
-    for (const auto& [dir, origin] : f.no_return) {
-      const Vec2 a = to_grid(t.apply(origin));
-      const Vec2 b = to_grid(t.apply(origin) + t.rotate(dir.normalized()) * max_range);
-      free_ray(a, b, true);
-    }
-  }
-  std::vector<std::uint8_t>& observed = grid.observed_data();
-  for (std::size_t c = 0; c < stamp.size(); ++c) observed[c] = stamp[c] >= 0;
+  GridBuilder builder(grid, cfg);
+  for (std::size_t i = 0; i < frames.size(); ++i) builder.add_endpoints(frames[i], tf[i]);
+  for (std::size_t i = 0; i < frames.size(); ++i)
+    builder.insert(frames[i], tf[i], static_cast<std::int32_t>(i));
+  builder.finish();
   return grid;
 }
 

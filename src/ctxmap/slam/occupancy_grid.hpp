@@ -30,10 +30,11 @@ struct OccupancyGridConfig {
   double margin = 1.0;               // [m] around the endpoints and laser origins
   double occupied_threshold = 0.65;  // probability at or above which a cell is occupied
   double free_threshold = 0.35;      // probability at or below which a cell is free
-  // What the laser saw stays in the map (docs/slam.md, "The occupancy grid"). A beam does not
-  // clear the cells within clear_guard of its endpoint: there the surface it hit crosses cells at
-  // an angle, and range noise and centimetre pose errors put the endpoints of other scans.
-  double clear_guard = 0.1;  // [m]
+  // A beam spares the cells within clear_guard of its endpoint that hold an endpoint (the surface
+  // it hit crosses cells at an angle there; range noise and pose errors scatter the endpoints of
+  // other scans). 0 = off, the default: the hit-fraction rule below keeps those cells already, and
+  // a guard keeps the range noise in front of surfaces too (docs/slam.md, "The occupancy grid").
+  double clear_guard = 0.0;  // [m]
   // The clamped log-odds remember the last dozen observations of a cell only; a thin, low or
   // porous object (rack upright, pallet block, barrier rail) seen from many viewpoints is hit by
   // a share of the frames that see its cell, and passed by the others' rays. Such a cell is
