@@ -251,11 +251,12 @@ TEST(OccupancyGrid, ThinRodHitByAFewFramesStaysOccupied) {
 }
 
 TEST(OccupancyGrid, RemovedObjectIsClearedBySeeingThroughIt) {
-  // A box face at x = 2.02 seen by 6 frames, then the box is gone and 40 frames see the wall at
-  // x = 4.02 through where it stood.
+  // A box face at x = 2.02 seen by 6 frames, then the box is gone and 80 frames see the wall at
+  // x = 4.02 through where it stood: 6 of 86 frames hit the face's cells, below the 10 % that keep
+  // a cell.
   std::vector<LaserFrame> frames;
   core::Trajectory poses;
-  for (int k = 0; k < 46; ++k) {
+  for (int k = 0; k < 86; ++k) {
     const double face = k < 6 ? 2.02 : 4.02;
     const Pose2 pose{0.0, 0.1 * std::sin(k), 0.05 * std::cos(k)};
     LaserFrame f;

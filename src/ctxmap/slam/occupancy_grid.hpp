@@ -42,7 +42,7 @@ struct OccupancyGridConfig {
   // they are at least keep_hit_fraction of the frames that observed it (hit or passed); an object
   // that was removed is passed ever after, its fraction falls, and it is cleared.
   int keep_min_hits = 3;
-  double keep_hit_fraction = 0.2;
+  double keep_hit_fraction = 0.1;
 };
 
 template <class V>
