@@ -429,3 +429,47 @@ TEST(OccupancyGrid, DemoHallWithTruePosesMatchesTrueOccupancy) {
 
 }  // namespace
 }  // namespace ctxmap::slam
+
+namespace ctxmap::slam {
+namespace {
+
+// A rail at 0.28 m seen by the high laser in 5 frames, then 75 frames of the low laser at 0.11 m
+// passing under it to the wall behind: the low plane's passes say nothing about the rail, so the
+// rail's cell stays occupied. With both lasers at one height the same data mean the object left
+// (5 of 80 frames hit it) and the cell is cleared.
+OccupancyGrid rail_grid(double low_height, double high_height, Vec2& rail) {
+  rail = Vec2(2.025, 0.025);  // cell centres: the beams run along one row of cells
+  std::vector<LaserFrame> frames;
+  core::Trajectory poses;
+  for (int k = 0; k < 80; ++k) {
+    const Pose2 pose{0.0, 0.025, 0.0};
+    const bool high = k < 5;
+    LaserFrame f;
+    f.index = k;
+    const Vec2 end = high ? rail : Vec2(4.025, 0.025);
+    f.add_endpoint({pose.inverse().apply(end), Vec2::Zero(), high ? 1 : 0, 0});
+    std::const_pointer_cast<BeamGeometry>(f.scans.back().geometry)
+        ->set_height(high ? high_height : low_height);
+    frames.push_back(f);
+    poses.push_back({k, 0, pose});
+  }
+  return build_occupancy_grid(frames, poses, {});
+}
+
+TEST(OccupancyGrid, ScanPlanesAtOtherHeightsDoNotClearEachOther) {
+  Vec2 rail;
+  const OccupancyGrid apart = rail_grid(0.11, 0.28, rail);
+  int cx = 0, cy = 0;
+  apart.world_to_cell(rail, cx, cy);
+  EXPECT_EQ(apart.planes(), 2);
+  EXPECT_EQ(apart.hit_frames(cx, cy), 5);
+  EXPECT_EQ(apart.pass_frames(cx, cy), 75);
+  EXPECT_EQ(apart.state(cx, cy), CellState::kOccupied);
+
+  const OccupancyGrid together = rail_grid(0.12, 0.13, rail);
+  EXPECT_EQ(together.planes(), 1);
+  EXPECT_NE(together.state(cx, cy), CellState::kOccupied);
+}
+
+}  // namespace
+}  // namespace ctxmap::slam

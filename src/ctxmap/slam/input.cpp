@@ -18,6 +18,7 @@ std::shared_ptr<const BeamGeometry> laser_geometry(int laser, const core::LaserS
   const core::Vec2 origin(o3.x(), o3.y());
   auto g = std::make_shared<BeamGeometry>(laser, origin,
                                           base_from_laser.linear().topLeftCorner<2, 2>(), origin);
+  g->set_height(o3.z());
   for (std::size_t b = 0; b < beams; ++b) {
     const double a = spec.beam_angle(static_cast<int>(b));
     const core::Vec3 dir = base_from_laser.linear() * core::Vec3(std::cos(a), std::sin(a), 0);

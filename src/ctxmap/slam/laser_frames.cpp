@@ -13,7 +13,7 @@ void BeamGeometry::add_beam(int id, const core::Vec2& unit, const core::Vec2& di
 
 bool BeamGeometry::same_as(const BeamGeometry& o) const {
   return laser_ == o.laser_ && origin_ == o.origin_ && linear_ == o.linear_ &&
-         translation_ == o.translation_ && (beams_ == o.beams_ || *beams_ == *o.beams_);
+         translation_ == o.translation_ && height_ == o.height_ && (beams_ == o.beams_ || *beams_ == *o.beams_);
 }
 
 std::size_t LaserFrame::beam_count() const {

@@ -58,6 +58,10 @@ class BeamGeometry {
   void add_beam(int id, const core::Vec2& unit, const core::Vec2& direction);
   int laser() const { return laser_; }
   const core::Vec2& origin() const { return origin_; }
+  // Height of the scan plane above base_link [m] (0 where the source does not say): lasers at
+  // different heights cut objects at different heights (slam/occupancy_grid's scan planes).
+  double height() const { return height_; }
+  void set_height(double z) { height_ = z; }
   std::size_t size() const { return beams_->size(); }
   const std::shared_ptr<const BeamTable>& beams() const { return beams_; }
   int beam_id(std::size_t i) const { return (*beams_)[i].id; }
@@ -76,6 +80,7 @@ class BeamGeometry {
   core::Vec2 origin_;
   Eigen::Matrix2d linear_;
   core::Vec2 translation_;
+  double height_ = 0.0;
   std::shared_ptr<const BeamTable> beams_;
 };
 

@@ -119,18 +119,37 @@ OccupancyGrid::OccupancyGrid(double origin_x, double origin_y, double resolution
   pass_frames_.assign(n, 0);
 }
 
-void OccupancyGrid::set_keep_rule(int min_hits, double hit_fraction) {
+void OccupancyGrid::set_keep_rule(int min_hits, double hit_fraction, int planes) {
   keep_min_hits_ = min_hits;
   keep_hit_fraction_ = hit_fraction;
+  planes_ = std::max(planes, 1);
+  const std::size_t n = log_odds_.size() * static_cast<std::size_t>(planes_);
+  hit_frames_.assign(n, 0);
+  pass_frames_.assign(n, 0);
 }
 
-void OccupancyGrid::count_observation(std::size_t cell, bool hit) {
-  std::uint16_t& n = hit ? hit_frames_[cell] : pass_frames_[cell];
+void OccupancyGrid::count_observation(std::size_t cell, bool hit, int plane) {
+  const std::size_t k = cell * static_cast<std::size_t>(planes_) + static_cast<std::size_t>(plane);
+  std::uint16_t& n = hit ? hit_frames_[k] : pass_frames_[k];
   if (n == std::numeric_limits<std::uint16_t>::max()) {
-    hit_frames_[cell] /= 2;
-    pass_frames_[cell] /= 2;
+    hit_frames_[k] /= 2;
+    pass_frames_[k] /= 2;
   }
   ++n;
+}
+
+int OccupancyGrid::hit_frames(int cx, int cy) const {
+  const std::size_t k = index(cx, cy) * static_cast<std::size_t>(planes_);
+  int n = 0;
+  for (int p = 0; p < planes_; ++p) n += hit_frames_[k + p];
+  return n;
+}
+
+int OccupancyGrid::pass_frames(int cx, int cy) const {
+  const std::size_t k = index(cx, cy) * static_cast<std::size_t>(planes_);
+  int n = 0;
+  for (int p = 0; p < planes_; ++p) n += pass_frames_[k + p];
+  return n;
 }
 
 void OccupancyGrid::world_to_cell(const Vec2& p, int& cx, int& cy) const {
@@ -151,9 +170,13 @@ CellState OccupancyGrid::state(int cx, int cy) const {
   if (!observed_[i]) return CellState::kUnknown;
   const double p = 1.0 - 1.0 / (1.0 + std::exp(static_cast<double>(log_odds_[i])));
   if (p >= occupied_threshold_) return CellState::kOccupied;
-  const int h = hit_frames_[i];
-  if (keep_min_hits_ > 0 && h >= keep_min_hits_ && h >= keep_hit_fraction_ * (h + pass_frames_[i]))
-    return CellState::kOccupied;
+  if (keep_min_hits_ > 0)
+    for (int plane = 0; plane < planes_; ++plane) {
+      const std::size_t k = i * static_cast<std::size_t>(planes_) + plane;
+      const int h = hit_frames_[k];
+      if (h >= keep_min_hits_ && h >= keep_hit_fraction_ * (h + pass_frames_[k]))
+        return CellState::kOccupied;
+    }
   if (p <= free_threshold_) return CellState::kFree;
   return CellState::kUnknown;
 }
@@ -222,10 +245,13 @@ namespace {
 // first), the frame counts of the hit-fraction rule, and the endpoints.
 class GridBuilder {
  public:
-  GridBuilder(OccupancyGrid& grid, const OccupancyGridConfig& cfg)
-      : grid_(grid),
+  GridBuilder(OccupancyGrid& grid, const OccupancyGridConfig& cfg, std::vector<int> plane_of_laser)
+      : plane_of_laser_(std::move(plane_of_laser)),
+        grid_(grid),
         cfg_(cfg),
         stamp_(grid.log_odds_data().size(), -1),
+        count_frame_(grid.log_odds_data().size(), -1),
+        count_mask_(grid.log_odds_data().size(), 0),
         max_range2_(cfg.max_range * cfg.max_range) {}
 
   // Every endpoint first, so that the guard below knows all cells that hold one, whatever the
@@ -243,36 +269,72 @@ class GridBuilder {
     for (const auto& e : f.endpoints()) {
       if ((e.point - e.origin).squaredNorm() > max_range2_) continue;
       const std::size_t c = cell_of(to_grid(t.apply(e.point)));
+      count(c, s, plane_of(e.laser), true);
       if (stamp_[c] == s) continue;
       stamp_[c] = s;
       lo[c] = std::min(lo[c] + static_cast<float>(cfg_.log_odds_hit),
                        static_cast<float>(cfg_.log_odds_max));
-      grid_.count_observation(c, true);
     }
     for (const auto& e : f.endpoints()) {
       const Vec2 d = e.point - e.origin;
       const double r = d.norm();
       const Vec2 a = to_grid(t.apply(e.origin));
+      const int plane = plane_of(e.laser);
       if (r * r > max_range2_) {
-        free_ray(a, to_grid(t.apply(e.origin + d * (cfg_.max_range / r))), true, s, false);
+        free_ray(a, to_grid(t.apply(e.origin + d * (cfg_.max_range / r))), true, s, plane, false);
         continue;
       }
       const Vec2 b = to_grid(t.apply(e.point));
       if (r <= cfg_.clear_guard) {
-        free_ray(a, b, false, s, true);
+        free_ray(a, b, false, s, plane, true);
         continue;
       }
       // Up to the guard every passed cell is cleared; within it only cells no beam ended in, so
       // the free space in front of a surface is free and its own cells are kept.
       const Vec2 g = to_grid(t.apply(e.origin + d * (1.0 - cfg_.clear_guard / r)));
-      free_ray(a, g, false, s, false);
-      free_ray(g, b, false, s, true);
+      free_ray(a, g, false, s, plane, false);
+      free_ray(g, b, false, s, plane, true);
     }
-    for (const auto& [dir, origin] : f.no_return()) {
-      const Vec2 a = to_grid(t.apply(origin));
-      const Vec2 b = to_grid(t.apply(origin) + t.rotate(dir.normalized()) * cfg_.max_range);
-      free_ray(a, b, true, s, false);
+    // Per scan rather than through no_return(): the plane is the scan's laser.
+    for (const LaserScanRanges& scan : f.scans) {
+      const BeamGeometry& geometry = *scan.geometry;
+      const int plane = plane_of(geometry.laser());
+      const Vec2 a = to_grid(t.apply(geometry.origin()));
+      for (std::size_t i = 0; i < scan.ranges.size(); ++i) {
+        if (!(std::isinf(scan.ranges[i]) && scan.ranges[i] > 0.0f)) continue;
+        const Vec2 dir = geometry.direction(i).normalized();
+        const Vec2 b = to_grid(t.apply(geometry.origin()) + t.rotate(dir) * cfg_.max_range);
+        free_ray(a, b, true, s, plane, false);
+      }
     }
+  }
+
+  // Scan planes: lasers whose scan heights differ by less than kSamePlane share one (they cut
+  // the same cross-section of an object, so one's passes are evidence against the other's hits);
+  // the others get one each, up to kMaxPlanes. Returns the plane of each laser index.
+  static std::vector<int> planes_of(const std::vector<LaserFrame>& frames) {
+    std::vector<double> height;  // per laser index; NaN: not seen
+    for (const auto& f : frames)
+      for (const auto& scan : f.scans) {
+        const auto laser = static_cast<std::size_t>(std::max(scan.geometry->laser(), 0));
+        if (laser >= height.size()) height.resize(laser + 1, std::nan(""));
+        height[laser] = scan.geometry->height();
+      }
+    std::vector<int> plane(std::max<std::size_t>(height.size(), 1), 0);
+    std::vector<double> plane_height;
+    for (std::size_t l = 0; l < height.size(); ++l) {
+      if (std::isnan(height[l])) continue;
+      std::size_t p = 0;
+      while (p < plane_height.size() && std::abs(plane_height[p] - height[l]) >= kSamePlane) ++p;
+      if (p == plane_height.size()) {
+        if (static_cast<int>(p) == kMaxPlanes)
+          --p;
+        else
+          plane_height.push_back(height[l]);
+      }
+      plane[l] = static_cast<int>(p);
+    }
+    return plane;
   }
 
   void finish() {
@@ -289,7 +351,26 @@ class GridBuilder {
   std::size_t cell_of(const Vec2& g) const {
     return static_cast<std::size_t>(g.y()) * grid_.width() + static_cast<std::size_t>(g.x());
   }
-  void free_ray(Vec2 a, Vec2 b, bool end_free, std::int32_t s, bool spare_hit_cells) {
+  static constexpr int kMaxPlanes = 8;  // bits of count_mask_
+  // [m] A 2D laser's beam is about 1 cm wide at a few metres and the objects' parts (rails,
+  // boards, legs) are several cm tall, so planes closer than this see the same parts.
+  static constexpr double kSamePlane = 0.03;
+  int plane_of(int laser) const {
+    const auto l = static_cast<std::size_t>(std::max(laser, 0));
+    return l < plane_of_laser_.size() ? plane_of_laser_[l] : 0;
+  }
+  // Counts a frame's hit or pass of a cell once per scan plane, hits first.
+  void count(std::size_t c, std::int32_t s, int plane, bool hit) {
+    if (count_frame_[c] != s) {
+      count_frame_[c] = s;
+      count_mask_[c] = 0;
+    }
+    const auto bit = static_cast<std::uint8_t>(1u << plane);
+    if (count_mask_[c] & bit) return;
+    count_mask_[c] |= bit;
+    grid_.count_observation(c, hit, plane);
+  }
+  void free_ray(Vec2 a, Vec2 b, bool end_free, std::int32_t s, int plane, bool spare_hit_cells) {
     bool clipped = false;
     if (!clip(a, b, grid_.width(), grid_.height(), clipped)) return;
     std::vector<float>& lo = grid_.log_odds_data();
@@ -297,16 +378,21 @@ class GridBuilder {
     const float miss = static_cast<float>(cfg_.log_odds_miss);
     const float lmin = static_cast<float>(cfg_.log_odds_min);
     trace(a, b, grid_.width(), end_free || clipped, [&](std::size_t c) {
-      if (stamp_[c] == s || (spare_hit_cells && hits[c] > 0)) return;
+      if (spare_hit_cells && hits[c] > 0) return;
+      count(c, s, plane, false);
+      if (stamp_[c] == s) return;
       stamp_[c] = s;
       lo[c] = std::max(lo[c] + miss, lmin);
-      grid_.count_observation(c, false);
     });
   }
 
+  std::vector<int> plane_of_laser_;
   OccupancyGrid& grid_;
   const OccupancyGridConfig& cfg_;
-  std::vector<std::int32_t> stamp_;  // frame that last updated each cell
+  std::vector<std::int32_t> stamp_;  // frame that last updated each cell's log-odds
+  // Frame of count_mask_ and the scan planes that counted the cell in it.
+  std::vector<std::int32_t> count_frame_;
+  std::vector<std::uint8_t> count_mask_;
   double max_range2_;
 };
 
@@ -324,8 +410,10 @@ OccupancyGrid build_occupancy_grid(const std::vector<LaserFrame>& frames,
     tf[i] = {std::cos(p.theta), std::sin(p.theta), p.x, p.y};
   }
   OccupancyGrid grid = covering_grid(frames, tf, cfg);
-  grid.set_keep_rule(cfg.keep_min_hits, cfg.keep_hit_fraction);
-  GridBuilder builder(grid, cfg);
+  std::vector<int> plane_of_laser = GridBuilder::planes_of(frames);
+  grid.set_keep_rule(cfg.keep_min_hits, cfg.keep_hit_fraction,
+                     *std::max_element(plane_of_laser.begin(), plane_of_laser.end()) + 1);
+  GridBuilder builder(grid, cfg, std::move(plane_of_laser));
   for (std::size_t i = 0; i < frames.size(); ++i) builder.add_endpoints(frames[i], tf[i]);
   for (std::size_t i = 0; i < frames.size(); ++i)
     builder.insert(frames[i], tf[i], static_cast<std::int32_t>(i));

@@ -93,8 +93,10 @@ class OccupancyGrid {
   // An all-unknown grid. occupied/free thresholds are probabilities.
   OccupancyGrid(double origin_x, double origin_y, double resolution, int width, int height,
                 double occupied_threshold = 0.65, double free_threshold = 0.35);
-  // Enables the hit-fraction rule (OccupancyGridConfig::keep_min_hits, keep_hit_fraction).
-  void set_keep_rule(int min_hits, double hit_fraction);
+  // Enables the hit-fraction rule (OccupancyGridConfig::keep_min_hits, keep_hit_fraction) with
+  // separate counts per scan plane (one per laser: lasers at different heights cut an object at
+  // different heights, and the passes of one plane say nothing about the hits of another).
+  void set_keep_rule(int min_hits, double hit_fraction, int planes = 1);
 
   double origin_x() const { return origin_x_; }
   double origin_y() const { return origin_y_; }
@@ -117,15 +119,17 @@ class OccupancyGrid {
   double probability(int cx, int cy) const;
   bool observed(int cx, int cy) const { return observed_[index(cx, cy)] != 0; }
   int hits(int cx, int cy) const { return hits_[index(cx, cy)]; }
-  // Frames that ended a beam in the cell, and frames whose beams only passed it (saturating:
-  // both are halved together, which keeps their ratio).
-  int hit_frames(int cx, int cy) const { return hit_frames_[index(cx, cy)]; }
-  int pass_frames(int cx, int cy) const { return pass_frames_[index(cx, cy)]; }
+  // Frames that ended a beam in the cell, and frames whose beams only passed it, summed over the
+  // scan planes (saturating per plane: both are halved together, which keeps their ratio).
+  int hit_frames(int cx, int cy) const;
+  int pass_frames(int cx, int cy) const;
+  int planes() const { return planes_; }
   // Occupied when the log-odds reach the occupied threshold or the hit-fraction rule holds; free
   // at or below the free threshold unless the rule holds; unknown when never observed or between.
   CellState state(int cx, int cy) const;
-  // One frame's observation of a cell for the hit-fraction rule (not the log-odds).
-  void count_observation(std::size_t cell, bool hit);
+  // One frame's observation of a cell by one scan plane for the hit-fraction rule (not the
+  // log-odds).
+  void count_observation(std::size_t cell, bool hit, int plane = 0);
 
   // Raw per-cell arrays, row-major with cy as the row (index()).
   std::vector<float>& log_odds_data() { return log_odds_; }
@@ -152,6 +156,7 @@ class OccupancyGrid {
   std::vector<double> sum_x_, sum_y_;
   std::vector<std::int32_t> first_frame_, first_laser_;
   std::vector<std::uint16_t> hit_frames_, pass_frames_;
+  int planes_ = 1;         // hit_frames_/pass_frames_ hold planes_ counts per cell
   int keep_min_hits_ = 0;  // 0: the rule is off
   double keep_hit_fraction_ = 1.0;
 };
