@@ -84,6 +84,10 @@ if(Python3_Interpreter_FOUND)
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/bench/test_generalization.py TinyHall)
   set_tests_properties(bench_generalization_tiny_hall PROPERTIES TIMEOUT 600 LABELS bench
                        ENVIRONMENT "CTXMAP_BINARY=$<TARGET_FILE:ctxmap>")
+  # bench/map_sensitivity against a fake ctxmap: the table's aggregates, reuse of poses, resume.
+  add_test(NAME bench_map_sensitivity
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/bench/test_map_sensitivity.py)
+  set_tests_properties(bench_map_sensitivity PROPERTIES TIMEOUT 300 LABELS bench)
 else()
   message(WARNING "python3 not found: the bench_generalization test is not registered")
 endif()
