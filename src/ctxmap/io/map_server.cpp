@@ -154,6 +154,48 @@ void write_map_server(const fs::path& yaml_path, const fs::path& pgm_path,
   write_file_atomic(yaml_path, y);
 }
 
+namespace {
+
+// The map image as map_server reads it: PGM by its magic, anything else through OpenCV; colour
+// averaged to grey, a grey-alpha image's alpha dropped.
+cv::Mat read_map_image(const fs::path& image_path) {
+  const std::string bytes = read_file(image_path);
+  // Any netpbm magic goes to the PGM decoder, which names what it got.
+  if (bytes.size() >= 2 && bytes[0] == 'P' && bytes[1] >= '1' && bytes[1] <= '7')
+    return decode_pgm(bytes, image_path.string());
+  const std::vector<std::uint8_t> buf(bytes.begin(), bytes.end());
+  cv::Mat img = cv::imdecode(buf, cv::IMREAD_UNCHANGED);
+  if (img.empty())
+    throw core::Error("cannot decode the image (expected PGM or PNG)",
+                      {image_path.string(), 0, "image"});
+  if (img.depth() != CV_8U)
+    throw core::Error("only 8-bit images are supported", {image_path.string(), 0, "image"});
+  if (img.channels() >= 3) {
+    // map_server averages the colour channels (alpha ignored), unlike a luminance conversion.
+    cv::Mat grey(img.rows, img.cols, CV_8UC1);
+    for (int r = 0; r < img.rows; ++r) {
+      const std::uint8_t* src = img.ptr<std::uint8_t>(r);
+      std::uint8_t* dst = grey.ptr<std::uint8_t>(r);
+      for (int c = 0; c < img.cols; ++c, src += img.channels())
+        dst[c] = static_cast<std::uint8_t>((src[0] + src[1] + src[2]) / 3);
+    }
+    return grey;
+  }
+  if (img.channels() == 2) cv::extractChannel(img, img, 0);
+  return img;
+}
+
+// map_server writes negate as 0/1; true/false are accepted too.
+bool parse_negate(const YAML::Node& n, const std::string& file) {
+  int v = 0;
+  bool b = false;
+  if (n.IsScalar() && YAML::convert<int>::decode(n, v) && (v == 0 || v == 1)) return v == 1;
+  if (n.IsScalar() && YAML::convert<bool>::decode(n, b)) return b;
+  core::YamlReader::fail(n, file, "negate", "expected 0 or 1");
+}
+
+}  // namespace
+
 MapServerMap read_map_server(const fs::path& yaml_path) {
   const std::string file = yaml_path.string();
   const YAML::Node root = core::load_yaml_file(file);
@@ -178,18 +220,7 @@ MapServerMap read_map_server(const fs::path& yaml_path) {
   core::YamlReader::parse(origin, o, file, "origin");
   m.origin = core::Vec3(o[0], o[1], o[2]);
 
-  if (const YAML::Node n = root["negate"]; n && !n.IsNull()) {
-    // map_server writes 0/1; accept true/false too.
-    int v = 0;
-    bool b = false;
-    if (n.IsScalar() && YAML::convert<int>::decode(n, v) && (v == 0 || v == 1)) {
-      m.negate = v == 1;
-    } else if (n.IsScalar() && YAML::convert<bool>::decode(n, b)) {
-      m.negate = b;
-    } else {
-      core::YamlReader::fail(n, file, "negate", "expected 0 or 1");
-    }
-  }
+  if (const YAML::Node n = root["negate"]; n && !n.IsNull()) m.negate = parse_negate(n, file);
   m.occupied_thresh = number(root, "occupied_thresh", file);
   m.free_thresh = number(root, "free_thresh", file);
   for (const char* key : {"occupied_thresh", "free_thresh"}) {
@@ -207,33 +238,7 @@ MapServerMap read_map_server(const fs::path& yaml_path) {
   if (!fs::exists(image_path))
     core::YamlReader::fail(image, file, "image",
                            "image file '" + image_path.string() + "' does not exist");
-  const std::string bytes = read_file(image_path);
-  // Any netpbm magic goes to the PGM decoder, which names what it got.
-  if (bytes.size() >= 2 && bytes[0] == 'P' && bytes[1] >= '1' && bytes[1] <= '7') {
-    m.image = decode_pgm(bytes, image_path.string());
-  } else {
-    const std::vector<std::uint8_t> buf(bytes.begin(), bytes.end());
-    cv::Mat img = cv::imdecode(buf, cv::IMREAD_UNCHANGED);
-    if (img.empty())
-      throw core::Error("cannot decode the image (expected PGM or PNG)",
-                        {image_path.string(), 0, "image"});
-    if (img.depth() != CV_8U)
-      throw core::Error("only 8-bit images are supported", {image_path.string(), 0, "image"});
-    if (img.channels() >= 3) {
-      // map_server averages the colour channels (alpha ignored), unlike a luminance conversion.
-      cv::Mat grey(img.rows, img.cols, CV_8UC1);
-      for (int r = 0; r < img.rows; ++r) {
-        const std::uint8_t* src = img.ptr<std::uint8_t>(r);
-        std::uint8_t* dst = grey.ptr<std::uint8_t>(r);
-        for (int c = 0; c < img.cols; ++c, src += img.channels())
-          dst[c] = static_cast<std::uint8_t>((src[0] + src[1] + src[2]) / 3);
-      }
-      img = grey;
-    } else if (img.channels() == 2) {
-      cv::extractChannel(img, img, 0);
-    }
-    m.image = img;
-  }
+  m.image = read_map_image(image_path);
   return m;
 }
 

@@ -49,6 +49,50 @@ std::vector<io::GtObject> ground_truth_objects(const World& world) {
   return out;
 }
 
+namespace {
+
+io::RecordingInfo recording_info(const Scene& scene, const SimulateOptions& options) {
+  io::RecordingInfo info;
+  info.name = scene.name;
+  info.calibration = simulated_calibration(scene.robot);
+  info.laser_rate_hz = scene.robot.laser_rate_hz;
+  info.camera_rate_hz = scene.robot.camera_rate_hz;
+  info.scan_format = options.config.scan_format;
+  info.image_format = options.config.image_format;
+  info.jpeg_quality = options.config.jpeg_quality;
+  return info;
+}
+
+// Frames run at the laser rate; a frame carries an image when a camera exposure falls on it.
+struct Timeline {
+  double dt = 0.0;
+  std::vector<core::Pose2> truth, odom;
+  std::vector<bool> has_image;
+};
+
+Timeline plan_frames(const Route& route, const RobotSpec& robot, std::uint64_t seed) {
+  Timeline tl;
+  tl.dt = 1.0 / robot.laser_rate_hz;
+  const int frame_count = static_cast<int>(std::floor(route.duration() / tl.dt + 1e-9)) + 1;
+  tl.truth.resize(frame_count);
+  tl.odom.resize(frame_count);
+  tl.has_image.assign(frame_count, false);
+  OdometrySimulator odometry(robot.odometry, seed);
+  double next_image_t = 0.0;
+  for (int k = 0; k < frame_count; ++k) {
+    const double t = k * tl.dt;
+    tl.truth[k] = route.pose_at(t);
+    tl.odom[k] = k == 0 ? odometry.pose() : odometry.step(tl.truth[k - 1], tl.truth[k]);
+    if (t + 1e-9 >= next_image_t) {
+      tl.has_image[k] = true;
+      next_image_t += 1.0 / robot.camera_rate_hz;
+    }
+  }
+  return tl;
+}
+
+}  // namespace
+
 SimulateSummary simulate(const Scene& scene, const SimulateOptions& options) {
   const auto wall_start = std::chrono::steady_clock::now();
   core::validate(options.config, "simulate");  // a config built in code fails as a file would
@@ -57,33 +101,16 @@ SimulateSummary simulate(const Scene& scene, const SimulateOptions& options) {
   const World world(scene);
   const Route route(scene.route);
 
-  io::RecordingInfo info;
-  info.name = scene.name;
-  info.calibration = simulated_calibration(robot);
-  info.laser_rate_hz = robot.laser_rate_hz;
-  info.camera_rate_hz = robot.camera_rate_hz;
-  info.scan_format = options.config.scan_format;
-  info.image_format = options.config.image_format;
-  info.jpeg_quality = options.config.jpeg_quality;
+  const io::RecordingInfo info = recording_info(scene, options);
   // Constructed before any work so that an existing output directory fails at once.
   io::RecordingWriter writer(options.out, info, /*with_ground_truth=*/true, options.overwrite);
 
-  // Frames run at the laser rate; a frame carries an image when a camera exposure falls on it.
-  const double dt = 1.0 / robot.laser_rate_hz;
-  const int frame_count = static_cast<int>(std::floor(route.duration() / dt + 1e-9)) + 1;
-  std::vector<core::Pose2> truth(frame_count), odom(frame_count);
-  std::vector<bool> has_image(frame_count, false);
-  OdometrySimulator odometry(robot.odometry, seed);
-  double next_image_t = 0.0;
-  for (int k = 0; k < frame_count; ++k) {
-    const double t = k * dt;
-    truth[k] = route.pose_at(t);
-    odom[k] = k == 0 ? odometry.pose() : odometry.step(truth[k - 1], truth[k]);
-    if (t + 1e-9 >= next_image_t) {
-      has_image[k] = true;
-      next_image_t += 1.0 / robot.camera_rate_hz;
-    }
-  }
+  const Timeline timeline = plan_frames(route, robot, seed);
+  const int frame_count = static_cast<int>(timeline.truth.size());
+  const double dt = timeline.dt;
+  const std::vector<core::Pose2>& truth = timeline.truth;
+  const std::vector<core::Pose2>& odom = timeline.odom;
+  const std::vector<bool>& has_image = timeline.has_image;
 
   const core::Calibration& calib = info.calibration;
   const CameraRenderer renderer(world, calib.camera);
