@@ -92,6 +92,45 @@ TEST(Fuse, TieGoesToMoreViewsThenSmallerInstance) {
   }
 }
 
+ObjectLabel with_hits(ObjectLabel o, std::vector<std::pair<std::pair<int, int>, int>> hits) {
+  for (auto [cell, n] : hits) o.cell_hits.emplace_back(cell_key(cell.first, cell.second), n);
+  std::sort(o.cell_hits.begin(), o.cell_hits.end());
+  return o;
+}
+
+// A load seen in 40 views hit cell (0, 0) in 6 of them (a mask edge bleeding onto its carrier);
+// the carrier's 2 views hit it both times. Cell (1, 0) the load hit 30 times, the carrier once.
+// Cell (2, 0) only the carrier's hull filled (no hits): the load, which saw it, keeps it even
+// with fewer views than a third object that filled it too.
+TEST(Fuse, ShareOfViewsDecidesContestedCells) {
+  const ObjectLabel load = with_hits(object(1, "pallet", 40, {{0, 0}, {1, 0}, {2, 0}}),
+                                     {{{0, 0}, 6}, {{1, 0}, 30}, {{2, 0}, 1}});
+  const ObjectLabel carrier =
+      with_hits(object(2, "pallet jack", 2, {{0, 0}, {1, 0}}), {{{0, 0}, 2}, {{1, 0}, 1}});
+  const ObjectLabel filler = object(3, "box", 50, {{2, 0}});
+  const std::vector<core::Vec2> pts = {centre(0, 0), centre(1, 0), centre(2, 0)};
+  for (bool swap : {false, true}) {
+    std::vector<ObjectLabel> objs = {load, carrier, filler};
+    if (swap) std::reverse(objs.begin(), objs.end());
+    const auto share = fuse(pts, objs, kRes, 0, CellOwner::kShare);
+    EXPECT_EQ(share[0].instance, 2) << swap;  // 2 / 2 against 6 / 40
+    EXPECT_EQ(share[1].instance, 1) << swap;  // 30 / 40 against 1 / 2
+    EXPECT_EQ(share[2].instance, 1) << swap;  // 1 / 40 against 0 / 50
+    const auto views = fuse(pts, objs, kRes, 0, CellOwner::kViews);
+    EXPECT_EQ(views[0].instance, 1) << swap;
+    EXPECT_EQ(views[2].instance, 3) << swap;
+  }
+  // Equal shares (1 / 2 and 20 / 40) fall back to the views, then the instance id.
+  const auto tie = fuse({centre(0, 0)},
+                        {with_hits(object(5, "a", 2, {{0, 0}}), {{{0, 0}, 1}}),
+                         with_hits(object(6, "b", 40, {{0, 0}}), {{{0, 0}, 20}})},
+                        kRes, 0, CellOwner::kShare);
+  EXPECT_EQ(tie[0].instance, 6);
+  EXPECT_EQ(parse_cell_owner("share"), CellOwner::kShare);
+  EXPECT_EQ(parse_cell_owner("views"), CellOwner::kViews);
+  EXPECT_THROW(parse_cell_owner("most"), core::Error);
+}
+
 TEST(Fuse, NegativeCoordinatesUseFloor) {
   const auto out = fuse({{-0.05, -0.05}, {0.05, 0.05}}, {object(1, "a", 1, {{-1, -1}})}, kRes, 0);
   EXPECT_EQ(out[0].instance, 1);

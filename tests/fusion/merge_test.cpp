@@ -58,6 +58,20 @@ TEST(MergePieces, JoinsPiecesOfOneMaskNamedAlike) {
   EXPECT_EQ(merge_pieces(objects, {}, same_class).size(), objects.size());
 }
 
+// Joined objects add up their cell hits, cell by cell, so the share of views stays hits / views.
+TEST(MergePieces, AddsCellHits) {
+  std::vector<ObjectLabel> objects = {object(1, "pallet", {cell_key(0, 0), cell_key(1, 0)}),
+                                      object(2, "pallet", {cell_key(1, 0), cell_key(2, 0)})};
+  objects[0].cell_hits = {{cell_key(0, 0), 3}, {cell_key(1, 0), 1}};
+  objects[1].cell_hits = {{cell_key(1, 0), 2}, {cell_key(2, 0), 4}};
+  const auto merged = merge_pieces(objects, {{{10, 1}}, {{10, 1}}}, same_class);
+  ASSERT_EQ(merged.size(), 1u);
+  EXPECT_EQ(merged[0].views, 2);
+  EXPECT_EQ(merged[0].cell_hits,
+            (std::vector<std::pair<std::int64_t, int>>{
+                {cell_key(0, 0), 3}, {cell_key(1, 0), 3}, {cell_key(2, 0), 4}}));
+}
+
 // Alike objects within reach cells join, transitively; others and unknowns stay; reach -1 never.
 TEST(MergeAlike, JoinsAlikeFootprintsWithinReach) {
   const std::vector<ObjectLabel> objects = {

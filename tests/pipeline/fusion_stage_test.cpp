@@ -19,7 +19,8 @@ TEST(FusionStageConfig, BadValuesNameFileLineAndKey) {
   for (const auto& [text, where] : std::vector<std::pair<std::string, std::string>>{
            {"fill_hull: true\ntolerance_cells: -1\n", "cfg.yaml:2: tolerance_cells:"},
            {"merge_alike_cells: -2\n", "cfg.yaml:1: merge_alike_cells:"},
-           {"grow_gap: -0.1\n", "cfg.yaml:1: grow_gap:"}}) {
+           {"grow_gap: -0.1\n", "cfg.yaml:1: grow_gap:"},
+           {"cell_owner: most\n", "cfg.yaml:1: cell_owner:"}}) {
     const std::string what = yaml_error<FusionStageConfig>(text);
     EXPECT_NE(what.find(where), std::string::npos) << what;
   }
@@ -30,6 +31,7 @@ TEST(FusionStageConfig, BadValuesNameFileLineAndKey) {
   FusionStageConfig ok;
   core::read_yaml(YAML::Load("merge_alike_cells: -1\ngrow_gap: 0\n"), ok, "cfg.yaml");
   EXPECT_EQ(ok.grow.gap, 0.0);
+  EXPECT_EQ(ok.cell_owner, "share");
 }
 
 TEST(EvalStageConfig, NegativeToleranceNamesFileLineAndKey) {

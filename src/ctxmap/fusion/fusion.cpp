@@ -16,10 +16,28 @@ using association::cell_key;
 using association::cell_x;
 using association::cell_y;
 
-// Strict weak order of the tie rule: more views first, then the smaller instance id.
+// Strict weak order of the tie rule without the cell: more views first, then the smaller
+// instance id.
 bool preferred(const ObjectLabel& a, const ObjectLabel& b) {
   if (a.views != b.views) return a.views > b.views;
   return a.instance < b.instance;
+}
+
+int hits_in(const ObjectLabel& o, std::int64_t key) {
+  const auto it = std::lower_bound(o.cell_hits.begin(), o.cell_hits.end(), key,
+                                   [](const auto& e, std::int64_t k) { return e.first < k; });
+  return it != o.cell_hits.end() && it->first == key ? it->second : 0;
+}
+
+// The tie rule at one cell: with kShare the larger hits / views first (compared as cross
+// products, exact in integers), then `preferred`.
+bool preferred_at(const ObjectLabel& a, const ObjectLabel& b, std::int64_t key, CellOwner owner) {
+  if (owner == CellOwner::kShare) {
+    const long long share_a = static_cast<long long>(hits_in(a, key)) * std::max(b.views, 1);
+    const long long share_b = static_cast<long long>(hits_in(b, key)) * std::max(a.views, 1);
+    if (share_a != share_b) return share_a > share_b;
+  }
+  return preferred(a, b);
 }
 
 // Distance from p to the square of cell (cx, cy); 0 inside it.
@@ -31,9 +49,15 @@ double distance_to_cell(const core::Vec2& p, int cx, int cy, double res) {
 
 }  // namespace
 
+CellOwner parse_cell_owner(const std::string& name) {
+  if (name == "views") return CellOwner::kViews;
+  if (name == "share") return CellOwner::kShare;
+  throw core::Error("fusion: cell_owner must be views or share, not '" + name + "'");
+}
+
 std::vector<SemanticPoint> fuse(const std::vector<core::Vec2>& gm_points,
                                 const std::vector<ObjectLabel>& objects, double resolution,
-                                int tolerance_cells) {
+                                int tolerance_cells, CellOwner cell_owner) {
   if (!(resolution > 0.0)) throw core::Error("fusion: resolution must be positive");
   if (tolerance_cells < 0) throw core::Error("fusion: tolerance_cells must be >= 0");
   // Each cell keeps only its preferred object: the tie rule is a total order, so deciding per
@@ -42,7 +66,8 @@ std::vector<SemanticPoint> fuse(const std::vector<core::Vec2>& gm_points,
   for (std::size_t i = 0; i < objects.size(); ++i)
     for (const std::int64_t key : objects[i].footprint) {
       auto [it, inserted] = owner.try_emplace(key, static_cast<int>(i));
-      if (!inserted && preferred(objects[i], objects[static_cast<std::size_t>(it->second)]))
+      if (!inserted &&
+          preferred_at(objects[i], objects[static_cast<std::size_t>(it->second)], key, cell_owner))
         it->second = static_cast<int>(i);
     }
 

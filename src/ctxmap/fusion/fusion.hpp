@@ -8,9 +8,15 @@
 //  2. if none, the objects holding a cell within `tolerance_cells` (Chebyshev) of it, nearest cell
 //     first (Euclidean distance from the point to the cell's square), so a point just outside a
 //     footprint, e.g. quantised into the next cell, still joins its object;
-//  3. ties (several objects at the same distance, e.g. overlapping footprints) go to the object
-//     seen in more views, the more confident cluster, then to the smaller instance id so the
-//     result does not depend on the input order.
+//  3. ties (several objects at the same distance, e.g. overlapping footprints) go, with
+//     CellOwner::kShare, to the object whose observations hit the cell in the larger share of its
+//     views (hits / views); then, and with CellOwner::kViews first, to the object seen in more
+//     views, then to the smaller instance id so the result does not depend on the input order.
+//     The share asks how consistently an object's views put the cell in it, so an object seen in
+//     many views cannot take a neighbour's cells on the strength of its view count alone: a cell
+//     only hull filling or dilation gave it (share 0) yields to a neighbour whose observations hit
+//     the cell, and a few stray hits in forty views (a mask edge bleeding onto the neighbour)
+//     lose to a neighbour whose views show the cell every time.
 // Points no object reaches stay unlabeled, instance 0, movability unknown.
 
 #include <cstdint>
@@ -25,7 +31,7 @@ namespace ctxmap::fusion {
 
 std::vector<SemanticPoint> fuse(const std::vector<core::Vec2>& gm_points,
                                 const std::vector<ObjectLabel>& objects, double resolution,
-                                int tolerance_cells = 1);
+                                int tolerance_cells = 1, CellOwner owner = CellOwner::kViews);
 
 struct ObjectSummary {
   int instance = 0;

@@ -17,8 +17,27 @@ bool named_alike(const ObjectLabel& a, const ObjectLabel& b, const SameClass& sa
   return a.class_name != core::kUnknownClass && same_class(a.class_name, b.class_name);
 }
 
-// Each set of `sets` becomes one object: the smallest instance id, the views added up, the
-// footprints united; ordered by instance.
+std::vector<std::pair<std::int64_t, int>> add_cell_hits(
+    const std::vector<std::pair<std::int64_t, int>>& a,
+    const std::vector<std::pair<std::int64_t, int>>& b) {
+  std::vector<std::pair<std::int64_t, int>> out;
+  out.reserve(a.size() + b.size());
+  std::size_t i = 0, j = 0;
+  while (i < a.size() || j < b.size()) {
+    if (j == b.size() || (i < a.size() && a[i].first < b[j].first)) {
+      out.push_back(a[i++]);
+    } else if (i == a.size() || b[j].first < a[i].first) {
+      out.push_back(b[j++]);
+    } else {
+      out.emplace_back(a[i].first, a[i].second + b[j].second);
+      ++i, ++j;
+    }
+  }
+  return out;
+}
+
+// Each set of `sets` becomes one object: the smallest instance id, the views and cell hits added
+// up, the footprints united; ordered by instance.
 std::vector<ObjectLabel> join_sets(const std::vector<ObjectLabel>& objects, core::UnionFind& sets) {
   std::map<std::size_t, ObjectLabel> merged;
   for (std::size_t i = 0; i < objects.size(); ++i) {
@@ -31,6 +50,7 @@ std::vector<ObjectLabel> join_sets(const std::vector<ObjectLabel>& objects, core
     std::set_union(m.footprint.begin(), m.footprint.end(), objects[i].footprint.begin(),
                    objects[i].footprint.end(), std::back_inserter(u));
     m.footprint = std::move(u);
+    m.cell_hits = add_cell_hits(m.cell_hits, objects[i].cell_hits);
   }
   std::vector<ObjectLabel> out;
   for (auto& [root, o] : merged) out.push_back(std::move(o));

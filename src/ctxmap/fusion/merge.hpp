@@ -18,9 +18,9 @@ using SameClass = std::function<bool(const std::string&, const std::string&)>;
 
 // Objects (one per cluster, in cluster order) that hold pieces of a common mask, masks_of[i]
 // listing the (frame, mask) pairs whose pieces object i holds, and that are named alike become
-// one: the smallest instance id, views added up, footprints united. Different names keep the
-// pieces apart: a pallet jack and its load, an object and the wall its mask bled onto. Ordered by
-// instance.
+// one: the smallest instance id, views and cell hits added up, footprints united. Different names
+// keep the pieces apart: a pallet jack and its load, an object and the wall its mask bled onto.
+// Ordered by instance.
 std::vector<ObjectLabel> merge_pieces(const std::vector<ObjectLabel>& objects,
                                       const std::vector<std::vector<std::pair<int, int>>>& masks_of,
                                       const SameClass& same_class);

@@ -1,6 +1,7 @@
 #include "ctxmap/pipeline/fusion_stage.hpp"
 
 #include <chrono>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <unordered_map>
 
@@ -61,6 +62,24 @@ std::vector<fusion::ObjectLabel> cluster_objects(
   return objects;
 }
 
+// For each cluster, how many of its observations had a point in each cell.
+void count_cell_hits(std::vector<fusion::ObjectLabel>& objects,
+                     const std::vector<association::Cluster>& clusters,
+                     const std::vector<association::Observation>& observations, double resolution) {
+  std::unordered_map<int, const association::Observation*> by_id;
+  for (const auto& o : observations) by_id[o.id] = &o;
+  for (std::size_t k = 0; k < clusters.size() && k < objects.size(); ++k) {
+    std::map<std::int64_t, int> hits;
+    for (int id : clusters[k].observations) {
+      const auto it = by_id.find(id);
+      if (it == by_id.end()) continue;
+      for (const std::int64_t key : association::make_footprint(it->second->points, resolution, 0))
+        ++hits[key];
+    }
+    objects[k].cell_hits.assign(hits.begin(), hits.end());
+  }
+}
+
 // For each cluster, the (frame, mask) pairs whose pieces it holds.
 std::vector<std::vector<std::pair<int, int>>> masks_of_pieces(
     const std::vector<association::Cluster>& clusters,
@@ -114,18 +133,21 @@ FuseStageSummary run_fuse_stage(const FusionStageConfig& config,
   const auto clusters = association::read_clusters(run / "clusters.json", &info);
   std::vector<fusion::ObjectLabel> objects =
       cluster_objects(clusters, read_answers(run / "reasoning.jsonl"));
+  const fusion::CellOwner cell_owner = fusion::parse_cell_owner(config.cell_owner);
+  std::vector<association::Observation> observations;
+  if (config.merge_pieces || cell_owner != fusion::CellOwner::kViews)
+    observations = association::read_observations(run / "observations.json");
+  if (cell_owner != fusion::CellOwner::kViews)
+    count_cell_hits(objects, clusters, observations, info.resolution);
   if (config.merge_pieces)
-    objects = fusion::merge_pieces(
-        objects,
-        masks_of_pieces(clusters, association::read_observations(run / "observations.json")),
-        same_class);
+    objects = fusion::merge_pieces(objects, masks_of_pieces(clusters, observations), same_class);
   objects = fusion::merge_alike(std::move(objects), config.merge_alike_cells, same_class);
   // The laser sees an object's faces from the keyframes only, the GM holds what all scans hit, and
   // objects are compact, so the parts between the faces seen are the object's too.
   if (config.fill_hull)
     for (auto& o : objects) o.footprint = association::hull_cells(o.footprint);
   std::vector<fusion::SemanticPoint> points =
-      fusion::fuse(gm, objects, info.resolution, config.tolerance_cells);
+      fusion::fuse(gm, objects, info.resolution, config.tolerance_cells, cell_owner);
   fusion::GrowConfig grow = config.grow;
   grow.max_width = clustering.max_object_width;
   grow.max_length = clustering.max_object_length;

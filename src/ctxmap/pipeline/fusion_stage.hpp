@@ -6,6 +6,7 @@
 // semantic_map.png and movability_map.png over the occupancy grid.
 
 #include <filesystem>
+#include <string>
 #include <vector>
 
 #include "ctxmap/association/clustering.hpp"
@@ -21,6 +22,7 @@ struct FusionStageConfig {
   int merge_alike_cells = -1;
   bool merge_pieces = true;
   bool fill_hull = true;
+  std::string cell_owner = "share";
   // Only grow.gap is a key here: the size limit is association's (run_fuse_stage passes it on).
   fusion::GrowConfig grow;
 };
@@ -43,6 +45,11 @@ void visit_fields(V& v, FusionStageConfig& c) {
   v.field("fill_hull", c.fill_hull,
           "a cluster covers the convex hull of its footprint, not only the cells its observations "
           "hit (the GM holds what every scan hit; keyframes saw a part)");
+  v.choice("cell_owner", c.cell_owner, {"views", "share"},
+           "which object takes a cell several footprints hold: views (the object seen in more "
+           "views) or share (the object whose observations hit the cell in the larger share of its "
+           "views, then views); with share an object's many views do not let it take what a "
+           "neighbour's views show every time, nor what its own hull filling only guessed");
   v.field("grow_gap", c.grow.gap,
           "[m] unlabeled points linked by steps up to this long to the points of exactly one named "
           "object join it while it stays object-sized (association.max_object_width x "
