@@ -100,8 +100,8 @@ ObjectLabel with_hits(ObjectLabel o, std::vector<std::pair<std::pair<int, int>, 
 
 // A load seen in 40 views hit cell (0, 0) in 6 of them (a mask edge bleeding onto its carrier);
 // the carrier's 2 views hit it both times. Cell (1, 0) the load hit 30 times, the carrier once.
-// Cell (2, 0) only the carrier's hull filled (no hits): the load, which saw it, keeps it even
-// with fewer views than a third object that filled it too.
+// Cell (2, 0) a third object seen in 50 views holds only through its hull filling (no hits): the
+// load, which saw it once, keeps it, where the view count would give it to the third object.
 TEST(Fuse, ShareOfViewsDecidesContestedCells) {
   const ObjectLabel load = with_hits(object(1, "pallet", 40, {{0, 0}, {1, 0}, {2, 0}}),
                                      {{{0, 0}, 6}, {{1, 0}, 30}, {{2, 0}, 1}});

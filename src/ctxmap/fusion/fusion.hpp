@@ -17,6 +17,7 @@
 //     only hull filling or dilation gave it (share 0) yields to a neighbour whose observations hit
 //     the cell, and a few stray hits in forty views (a mask edge bleeding onto the neighbour)
 //     lose to a neighbour whose views show the cell every time.
+// Objects without cell hits all have share 0 everywhere, so kShare then decides as kViews does.
 // Points no object reaches stay unlabeled, instance 0, movability unknown.
 
 #include <cstdint>
@@ -31,7 +32,7 @@ namespace ctxmap::fusion {
 
 std::vector<SemanticPoint> fuse(const std::vector<core::Vec2>& gm_points,
                                 const std::vector<ObjectLabel>& objects, double resolution,
-                                int tolerance_cells = 1, CellOwner owner = CellOwner::kViews);
+                                int tolerance_cells = 1, CellOwner owner = CellOwner::kShare);
 
 struct ObjectSummary {
   int instance = 0;
