@@ -23,8 +23,9 @@ struct BackendFlags {
 };
 
 void add_backend_flags(CLI::App* cmd, BackendFlags& f) {
-  cmd->add_option("--backend", f.backend, "openai | gemini | oracle (default: the config's)")
-      ->check(CLI::IsMember({"openai", "gemini", "oracle"}));
+  cmd->add_option("--backend", f.backend,
+                  "openai | gemini | oracle | noisy (default: the config's)")
+      ->check(CLI::IsMember({"openai", "gemini", "oracle", "noisy"}));
   cmd->add_option("--model", f.model, "model name, e.g. gpt-4o or gemini-2.0-flash");
   cmd->add_option("--base-url", f.base_url,
                   "API base URL (OpenAI-compatible servers: vLLM, llama.cpp, Ollama's /v1)");
@@ -96,7 +97,7 @@ reasoning::VlmRequest check_request(const pipeline::ReasoningConfig& rc,
 void vlm_check(const Args& args) {
   const pipeline::PipelineConfig config = config_of(args);
   const auto& rc = config.reasoning;
-  if (rc.backend.backend == "oracle")
+  if (reasoning::answers_from_truth(rc.backend))
     throw core::Error("vlm-check talks to a model: pass --backend openai|gemini (and --model)");
   core::validate(rc, "reasoning");
   const auto ontology =

@@ -82,7 +82,7 @@ class Bench(unittest.TestCase):
         self.assertEqual(r["arguments"]["size"], "14x10")
         self.assertEqual(r["ctxmap"]["version"], "0.0.0-fake")
         self.assertIn("| seed_01 | 14x10 | 11 | 12 | 2 lasers @ 0.12/0.25 m, cam 1.00 m, pitch 6°, fov 80°, "
-                      "k1 -0.05 | 79.00 | 84.00 | 69.00 | 89.00 | 94.00 | 79.00 | 1 | 2 | 0.890 | 0.980 | pallet 0.790 "
+                      "k1 -0.05 | 79.00 | 84.00 | 69.00 | 89.00 | 94.00 | 79.00 | - | - | - | 1 | 2 | 0.890 | 0.980 | pallet 0.790 "
                       "| 0.010 | 0.100 |", md)
         self.assertIn("| **worst** |", md)
         self.assertIn("| pallet | 78.50 | 78.00 | 2 | 88.50 | 88.00 | 2 | 0.785 | 0.780 | 2 |", md)
@@ -93,6 +93,16 @@ class Bench(unittest.TestCase):
         # The recordings go once a hall is done; what the report reads stays.
         self.assertFalse((self.out / "halls" / "seed_01" / "rec").exists())
         self.assertTrue((self.out / "halls" / "seed_01" / "rec_info" / "gt" / "poses.csv").is_file())
+
+    def test_noisy_row_runs_the_noisy_stand_in_and_fills_its_columns(self):
+        self.bench("--seeds", "1", "--rows", "full,noisy")
+        self.assertEqual(self.calls(), ["generate-scene", "simulate", "run", "run"])
+        self.assertIn("backend: noisy", (self.out / "config_noisy.yaml").read_text())
+        h = self.results()["halls"][0]
+        self.assertAlmostEqual(h["rows"]["noisy"]["miou"], 0.79)
+        self.assertAlmostEqual(self.results()["aggregate"]["noisy"]["pq"]["mean"], 0.69)
+        md = (self.out / "results.md").read_text()
+        self.assertIn("| 79.00 | 84.00 | 69.00 | - | - | - | 79.00 | 84.00 | 69.00 | 1 | 2 |", md)
 
     def test_resume_skips_what_is_done_and_force_redoes_it(self):
         self.bench("--seeds", "1", "--rows", "full")
@@ -203,7 +213,7 @@ class Bench(unittest.TestCase):
         # metrics.json of the demo hall's full run (oracle VLM) with map completeness, instance
         # counts and ATE, as ctxmap run wrote it.
         p = self.demo_hall_dir("metrics_issue14.json")
-        self.assertIn("| 92.60 | 97.27 | 84.35 | - | - | - | 6 | 3 | 0.746 | 0.986 | transfer station 0.348 "
+        self.assertIn("| 92.60 | 97.27 | 84.35 | - | - | - | - | - | - | 6 | 3 | 0.746 | 0.986 | transfer station 0.348 "
                       "| 0.007 | 0.023 | 40.0 | 8.00 | 500 |", p.stdout)
         self.assertIn("| tool cabinet | 100.00 | 100.00 | 1 | - | - | 0 | 0.424 | 0.424 | 1 |", p.stdout)
 

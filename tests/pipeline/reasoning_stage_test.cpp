@@ -107,6 +107,43 @@ TEST(ReasoningStage, OracleAnswersGroundTruth) {
   }
   EXPECT_GE(checked, 18);
   EXPECT_EQ(s.requests, 0);
+  // Like a model, the oracle answers for the views it would be shown, and says which.
+  for (const auto& r : recs) EXPECT_FALSE(r["views"].empty()) << r.dump();
+}
+
+TEST(ReasoningStage, NoisyAnswersAreReproducibleAndWithoutNoiseTheOracles) {
+  TempRun oracle, noisy, zero;
+  ReasoningConfig c;
+  c.backend.backend = "oracle";
+  run_reason_stage(demo(), c, oracle.path());
+  c.backend.backend = "noisy";
+  const auto s = run_reason_stage(demo(), c, noisy.path());
+  EXPECT_EQ(s.requests, 0);
+  const auto first = records(noisy.path());
+  run_reason_stage(demo(), c, noisy.path());
+  const auto again = records(noisy.path());
+  const auto truth = records(oracle.path());
+  ASSERT_EQ(first.size(), truth.size());
+  ASSERT_EQ(again.size(), truth.size());
+  int changed = 0;
+  for (std::size_t k = 0; k < first.size(); ++k) {
+    EXPECT_EQ(first[k]["backend"], "noisy");
+    EXPECT_EQ(first[k]["object_class"], again[k]["object_class"]);
+    EXPECT_EQ(first[k]["movability"], again[k]["movability"]);
+    changed += first[k]["object_class"] != truth[k]["object_class"] ||
+               first[k]["movability"] != truth[k]["movability"];
+  }
+  EXPECT_GT(changed, 0);
+  c.noisy.unknown_rate = c.noisy.class_rate = c.noisy.synonym_rate = c.noisy.movability_rate =
+      c.noisy.spelling_rate = 0.0;
+  run_reason_stage(demo(), c, zero.path());
+  const auto plain = records(zero.path());
+  ASSERT_EQ(plain.size(), truth.size());
+  for (std::size_t k = 0; k < plain.size(); ++k) {
+    EXPECT_EQ(plain[k]["object_class"], truth[k]["object_class"]);
+    EXPECT_EQ(plain[k]["movability"], truth[k]["movability"]);
+    EXPECT_EQ(plain[k]["status"], truth[k]["status"]);
+  }
 }
 
 // One object per scripted case, in cluster order (one request in flight keeps the order).

@@ -29,4 +29,21 @@ std::optional<Movability> parse_movability(std::string_view text) {
   return std::nullopt;
 }
 
+std::string normalize_class(std::string_view name) {
+  std::string out;
+  out.reserve(name.size());
+  bool gap = false;
+  for (const char ch : name) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (std::isspace(c) || c == '_' || c == '-') {
+      gap = true;
+      continue;
+    }
+    if (gap && !out.empty()) out += ' ';
+    gap = false;
+    out += static_cast<char>(std::tolower(c));
+  }
+  return out;
+}
+
 }  // namespace ctxmap::core

@@ -17,4 +17,9 @@ std::string_view to_string(Movability m);
 // Accepts the canonical names in any case; nullopt otherwise.
 std::optional<Movability> parse_movability(std::string_view text);
 
+// Lower case, surrounding blanks dropped, and each run of blanks, underscores and hyphens turned
+// into one space: "  Pallet_Jack " and "pallet-jack" become "pallet jack". Class names are
+// compared in this form everywhere (fusion's merge by name, the metrics, the VLM stand-ins).
+std::string normalize_class(std::string_view name);
+
 }  // namespace ctxmap::core

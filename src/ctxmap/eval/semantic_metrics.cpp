@@ -14,20 +14,7 @@
 namespace ctxmap::eval {
 
 std::string normalize_class(std::string_view name) {
-  std::string out;
-  out.reserve(name.size());
-  bool gap = false;
-  for (const char ch : name) {
-    const auto c = static_cast<unsigned char>(ch);
-    if (std::isspace(c) || c == '_' || c == '-') {
-      gap = true;
-      continue;
-    }
-    if (gap && !out.empty()) out += ' ';
-    gap = false;
-    out += static_cast<char>(std::tolower(c));
-  }
-  return out;
+  return core::normalize_class(name);
 }
 
 namespace {

@@ -27,8 +27,7 @@
 
 namespace ctxmap::eval {
 
-// Lower case, surrounding blanks dropped, and each run of blanks, underscores and hyphens turned
-// into one space: "  Pallet_Jack " and "pallet-jack" become "pallet jack".
+// core::normalize_class: "  Pallet_Jack " and "pallet-jack" become "pallet jack".
 std::string normalize_class(std::string_view name);
 
 struct ClassRow {

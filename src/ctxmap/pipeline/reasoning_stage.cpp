@@ -18,11 +18,13 @@
 #include "ctxmap/io/atomic_write.hpp"
 #include "ctxmap/pipeline/perception_stage.hpp"
 #include "ctxmap/reasoning/answer_parser.hpp"
+#include "ctxmap/reasoning/noisy_answers.hpp"
 #include "ctxmap/reasoning/object_views.hpp"
 #include "ctxmap/reasoning/ontology.hpp"
 #include "ctxmap/reasoning/prompt.hpp"
 #include "ctxmap/reasoning/record_io.hpp"
 #include "ctxmap/reasoning/sha256.hpp"
+#include "ctxmap/reasoning/truth_answers.hpp"
 #include "ctxmap/reasoning/vlm_cache.hpp"
 
 namespace ctxmap::pipeline {
@@ -75,7 +77,8 @@ struct StageContext {
   std::string prompt_template;
   std::string prompt_sha;
   reasoning::AnswerForm form = reasoning::AnswerForm::kAnswerOnly;
-  std::unique_ptr<reasoning::VlmBackend> backend;  // null for the oracle
+  std::unique_ptr<reasoning::VlmBackend> backend;  // null for the stand-ins (oracle, noisy)
+  cv::Mat floor_range;                             // the stand-ins': truth_answers.hpp
   reasoning::VlmCache cache;
   std::optional<reasoning::ObjectViews> views;
   std::optional<reasoning::RequestGate> gate;
@@ -98,23 +101,48 @@ void set_answer(ObjectRecord& r, const reasoning::ParsedAnswer& answer) {
   r.status = reasoning::record_status(answer.status);
 }
 
-// The ground truth as an answer, in the format a model would give it.
-void oracle_answer(ObjectRecord& r, const association::Cluster& c, const StageContext& ctx) {
-  const auto& gt = ctx.rec.ground_truth();
-  const io::GtObject* object = nullptr;
-  if (gt)
-    for (const auto& o : gt->objects)
-      if (o.id == c.gt_instance) object = &o;
-  if (!object) {
+// The stand-ins' answer: what the ground truth holds under the masks of the views the query would
+// show (truth_answers.hpp), changed as noisy_answers.hpp says for the noisy backend, and written
+// and parsed as a model's reply.
+void truth_answer_record(ObjectRecord& r, const association::Cluster& c, StageContext& ctx) {
+  const ReasoningConfig& config = ctx.config;
+  const std::vector<reasoning::ViewCandidate> candidates = ctx.views->candidates(c);
+  if (candidates.empty()) {
     r.status = RecordStatus::kUnknown;
-    r.answer.reason = c.gt_instance == 0 ? "majority of the cluster is structure (walls, floor)"
-                                         : "no ground-truth object for the cluster";
+    r.answer.reason = "no usable view (masks missing)";
     return;
   }
-  const json raw = {{"object_class", object->class_name},
-                    {"movability", std::string(core::to_string(object->movability))},
-                    {"short_explanation", "ground truth (oracle)"}};
-  r.raw_text = raw.dump();
+  const auto selected = ctx.views->select(c, candidates, config.views, config.composite);
+  std::vector<reasoning::ShownTruth> shown;
+  std::string addresses;
+  for (const auto& v : selected) {
+    r.views.push_back(v.used);
+    addresses += v.address;
+    reasoning::ShownTruth t;
+    t.gt_ids = ctx.rec.load_gt_mask(v.row);
+    t.shown = ctx.views->shown_mask(v, config.composite);
+    const association::Observation& o = ctx.views->observation(v.used.observation);
+    if (o.viewpoint.allFinite())
+      for (const auto& p : o.points)
+        t.object_range = std::min(t.object_range, (p - o.viewpoint).norm());
+    shown.push_back(std::move(t));
+  }
+  const reasoning::ShownContent content = reasoning::shown_content(shown, ctx.floor_range);
+  if (content.views == 0) {
+    r.status = RecordStatus::kUnknown;
+    r.answer.reason = "no ground-truth mask under the views shown";
+    return;
+  }
+  reasoning::TruthAnswer answer = reasoning::truth_answer(content, *ctx.rec.ground_truth());
+  std::string explanation =
+      fmt::format("ground truth under the masks of the {} views shown ({:.0f} %)", content.views,
+                  100.0 * content.share);
+  if (config.backend.backend == "noisy") {
+    answer = reasoning::noisy_answer(answer, *ctx.rec.ground_truth(), ctx.ontology, config.noisy,
+                                     addresses);
+    explanation = "noisy stand-in: " + explanation;
+  }
+  r.raw_text = reasoning::reply_text(answer, explanation);
   set_answer(r, reasoning::parse_answer(r.raw_text, ctx.ontology));
 }
 
@@ -190,7 +218,7 @@ void query_or_cache(ObjectRecord& r, Query& q, const association::Cluster& c, St
 ObjectRecord reason_object(const association::Cluster& c, StageContext& ctx) {
   ObjectRecord r = blank_record(c, ctx);
   if (!ctx.backend) {
-    oracle_answer(r, c, ctx);
+    truth_answer_record(r, c, ctx);
     return r;
   }
   if (const auto no = ctx.gate->refusal()) {
@@ -249,9 +277,13 @@ void prepare(StageContext& ctx) {
   ctx.prompt_template = reasoning::load_prompt_template(template_path(config).string());
   ctx.prompt_sha = reasoning::sha256_hex(ctx.prompt_template);
   ctx.form = reasoning::answer_form(config.prompt);
-  if (config.backend.backend == "oracle") {
-    if (!ctx.rec.ground_truth())
-      throw core::Error("reasoning backend oracle needs a recording with ground truth");
+  if (reasoning::answers_from_truth(config.backend)) {
+    const auto& gt = ctx.rec.ground_truth();
+    if (!gt || !gt->has_masks)
+      throw core::Error("reasoning backend " + config.backend.backend +
+                        " answers from the ground-truth masks of the views it shows, which this "
+                        "recording has none of");
+    ctx.floor_range = reasoning::floor_range_image(ctx.rec.calibration());
     return;
   }
   const std::string key_warning = reasoning::check_api_key(config.backend);

@@ -25,6 +25,7 @@
 #include "ctxmap/io/recording.hpp"
 #include "ctxmap/reasoning/backend_factory.hpp"
 #include "ctxmap/reasoning/composite.hpp"
+#include "ctxmap/reasoning/noisy_answers.hpp"
 #include "ctxmap/reasoning/request_gate.hpp"
 #include "ctxmap/reasoning/retry.hpp"
 #include "ctxmap/reasoning/view_selection.hpp"
@@ -43,6 +44,7 @@ struct ReasoningConfig {
   reasoning::RetryConfig retry;
   reasoning::ViewSelectionConfig views;
   reasoning::CompositeConfig composite;
+  reasoning::NoisyConfig noisy;
 };
 
 template <class V>
@@ -70,6 +72,9 @@ void visit_fields(V& v, ReasoningConfig& c) {
   v.section("retry", c.retry, "retries of failed requests");
   v.section("views", c.views, "which observations of a cluster the VLM sees");
   v.section("composite", c.composite, "the composite image of one view");
+  v.section("noisy", c.noisy,
+            "backend noisy: the oracle's answers changed at these rates, as real models' differ "
+            "from the truth (docs/reasoning.md)");
 }
 
 struct ReasonStageSummary {
@@ -95,9 +100,10 @@ struct ReasonStageSeams {
 };
 
 // Reads run/clusters.json, run/observations.json and run/masks/, writes the artifacts above.
-// The recording provides images (and, for the oracle backend, ground truth). Throws core::Error
-// before any request for an invalid config (core::validate, "reasoning.<key>"), missing inputs, an
-// unreadable prompt template or ontology, and an explicitly named API key variable that is unset.
+// The recording provides images (and, for the oracle and noisy backends, ground truth). Throws
+// core::Error before any request for an invalid config (core::validate, "reasoning.<key>"), missing
+// inputs, an unreadable prompt template or ontology, and an explicitly named API key variable that
+// is unset.
 ReasonStageSummary run_reason_stage(const io::Recording& recording, const ReasoningConfig& config,
                                     const std::filesystem::path& run,
                                     const ReasonStageSeams& seams = {});

@@ -124,9 +124,10 @@ Stage reason_stage(const RunContext& c) {
   s.inputs.config = section_yaml("reasoning", c.config.reasoning);
   s.inputs.run_files = {"clusters.json", "observations.json"};
   s.inputs.run_dirs = {"masks"};
-  // The oracle answers from the ground truth's objects.
+  // The stand-ins answer from the ground-truth masks and objects.
   s.inputs.recording_files = recording_inputs(
-      c, {.images = true, .ground_truth = c.config.reasoning.backend.backend == "oracle"});
+      c,
+      {.images = true, .ground_truth = reasoning::answers_from_truth(c.config.reasoning.backend)});
   for (const auto& f : reason_stage_resources(c.config.reasoning))
     s.inputs.resources.push_back(fs::absolute(f));
   s.run = [&c] {
@@ -275,10 +276,12 @@ std::vector<StageReport> run_on_recording(const fs::path& recording_dir, const f
     throw core::Error("oracle poses need a recording with ground truth",
                       {recording_dir.string(), 0, ""});
   // Said before SLAM and segmentation spend their minutes, not when the reason stage starts.
-  if (config.reasoning.backend.backend == "oracle" && !rec.ground_truth())
+  if (reasoning::answers_from_truth(config.reasoning.backend) &&
+      !(rec.ground_truth() && rec.ground_truth()->has_masks))
     throw core::Error(
-        "the oracle VLM backend answers from ground truth, which this recording has none of: "
-        "set reasoning.backend.backend to openai or gemini (docs/reasoning.md)",
+        "the " + config.reasoning.backend.backend +
+            " VLM backend answers from ground-truth masks, which this recording has none of: "
+            "set reasoning.backend.backend to openai or gemini (docs/reasoning.md)",
         {recording_dir.string(), 0, "reasoning.backend.backend"});
   const auto stages = pipeline_stages(rec, out, config, options);
   // eval is numbered whether it runs or not.

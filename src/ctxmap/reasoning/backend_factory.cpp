@@ -46,11 +46,13 @@ std::unique_ptr<VlmBackend> make_http_backend(const BackendConfig& config) {
     c.structured_output = config.structured_output;
     return std::make_unique<GeminiBackend>(std::move(c));
   }
-  if (config.backend == "oracle")
-    throw core::Error("the oracle backend is not an HTTP backend; the reasoning stage builds it",
+  if (answers_from_truth(config))
+    throw core::Error("the " + config.backend +
+                          " backend is not an HTTP backend; the reasoning stage answers for it",
                       {"", 0, "backend"});
-  throw core::Error("unknown backend '" + config.backend + "' (expected openai, gemini or oracle)",
-                    {"", 0, "backend"});
+  throw core::Error(
+      "unknown backend '" + config.backend + "' (expected openai, gemini, oracle or noisy)",
+      {"", 0, "backend"});
 }
 
 }  // namespace ctxmap::reasoning

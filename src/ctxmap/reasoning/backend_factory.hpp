@@ -21,14 +21,20 @@ struct BackendConfig {
   std::string max_tokens_field = "auto";  // auto | max_completion_tokens | max_tokens (openai)
 };
 
+// The stand-ins that answer from the recording's ground truth instead of a model.
+inline bool answers_from_truth(const BackendConfig& config) {
+  return config.backend == "oracle" || config.backend == "noisy";
+}
+
 inline bool is_http_url(std::string_view url) {
   return url.rfind("http://", 0) == 0 || url.rfind("https://", 0) == 0;
 }
 
 template <class V>
 void visit_fields(V& v, BackendConfig& c) {
-  v.choice("backend", c.backend, {"openai", "gemini", "oracle"},
-           "who answers: an OpenAI-compatible server, Gemini, or the ground truth ('VLM GT')");
+  v.choice("backend", c.backend, {"openai", "gemini", "oracle", "noisy"},
+           "who answers: an OpenAI-compatible server, Gemini, the ground truth under the masks "
+           "the query shows ('VLM GT'), or that truth changed at reasoning.noisy's rates");
   v.field("model", c.model, "model name, e.g. gpt-4o-mini, gemini-2.0-flash, qwen2.5-vl");
   v.field("base_url", c.base_url,
           "API base URL; empty: https://api.openai.com/v1 (openai), "
@@ -58,8 +64,8 @@ std::string api_key_env_of(const BackendConfig& config);
 // api_key_env names a variable explicitly and it is unset or empty: the user meant to send a key.
 std::string check_api_key(const BackendConfig& config);
 
-// Throws core::Error for "oracle" (built elsewhere), unknown backends and an explicitly named key
-// variable that is unset (check_api_key).
+// Throws core::Error for "oracle" and "noisy" (answered by the reasoning stage), unknown backends
+// and an explicitly named key variable that is unset (check_api_key).
 std::unique_ptr<VlmBackend> make_http_backend(const BackendConfig& config);
 
 }  // namespace ctxmap::reasoning

@@ -38,8 +38,8 @@ struct ShownMask {
   cv::Rect box;
 };
 
-ShownMask shown_mask(const perception::Mask& m, const perception::Rle& rle,
-                     const std::array<int, 2>& columns, int padding_px) {
+ShownMask mask_as_shown(const perception::Mask& m, const perception::Rle& rle,
+                        const std::array<int, 2>& columns, int padding_px) {
   ShownMask whole{perception::decode_rle(rle), m.box};
   if (columns[0] < 0) return whole;
   ShownMask piece{whole.bitmap.clone(), {}};
@@ -129,12 +129,19 @@ std::vector<std::string> ObjectViews::render(const std::vector<Selected>& select
   for (const Selected& v : selected) {
     const auto k = static_cast<std::size_t>(v.used.mask);
     const ShownMask shown =
-        shown_mask(v.frame->masks[k], v.frame->rles[k], v.columns, composite.piece_padding_px);
+        mask_as_shown(v.frame->masks[k], v.frame->rles[k], v.columns, composite.piece_padding_px);
     out.push_back(encode_jpeg(
         render_composite(recording_.load_image(v.row), shown.bitmap, shown.box, composite),
         composite.jpeg_quality));
   }
   return out;
+}
+
+cv::Mat ObjectViews::shown_mask(const Selected& view, const CompositeConfig& composite) const {
+  const auto k = static_cast<std::size_t>(view.used.mask);
+  return mask_as_shown(view.frame->masks[k], view.frame->rles[k], view.columns,
+                       composite.piece_padding_px)
+      .bitmap;
 }
 
 }  // namespace ctxmap::reasoning

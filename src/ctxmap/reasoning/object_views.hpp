@@ -62,6 +62,12 @@ class ObjectViews {
   std::vector<std::string> render(const std::vector<Selected>& selected,
                                   const CompositeConfig& composite) const;
 
+  // The mask of a selected view as its composite marks it (8UC1, 255 inside): the whole mask, or
+  // the piece's columns of it.
+  cv::Mat shown_mask(const Selected& view, const CompositeConfig& composite) const;
+  // The observation with this id; throws std::out_of_range when there is none.
+  const association::Observation& observation(int id) const { return *observation_of_.at(id); }
+
  private:
   const io::Recording& recording_;
   std::unordered_map<int, std::size_t> row_of_frame_;
