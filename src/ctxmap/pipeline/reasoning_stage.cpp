@@ -133,13 +133,13 @@ void truth_answer_record(ObjectRecord& r, const association::Cluster& c, StageCo
     r.answer.reason = "no ground-truth mask under the views shown";
     return;
   }
-  reasoning::TruthAnswer answer = reasoning::truth_answer(content, *ctx.rec.ground_truth());
+  const io::GroundTruth& truth = *ctx.rec.ground_truth();
+  reasoning::TruthAnswer answer = reasoning::truth_answer(content, truth);
   std::string explanation =
       fmt::format("ground truth under the masks of the {} views shown ({:.0f} %)", content.views,
                   100.0 * content.share);
   if (config.backend.backend == "noisy") {
-    answer = reasoning::noisy_answer(answer, *ctx.rec.ground_truth(), ctx.ontology, config.noisy,
-                                     addresses);
+    answer = reasoning::noisy_answer(answer, truth, ctx.ontology, config.noisy, addresses);
     explanation = "noisy stand-in: " + explanation;
   }
   r.raw_text = reasoning::reply_text(answer, explanation);

@@ -91,9 +91,10 @@ TruthAnswer noisy_answer(const TruthAnswer& truth, const io::GroundTruth& scene,
     return {std::string(core::kUnknownClass), core::Movability::kUnknown};
   TruthAnswer out = truth;
   if (rng.bernoulli(config.class_rate)) {
+    const std::string true_name = core::normalize_class(truth.object_class);
     std::vector<std::pair<std::string, core::Movability>> others;
     for (const auto& [name, movability] : scene_classes(scene))
-      if (name != core::normalize_class(truth.object_class)) others.emplace_back(name, movability);
+      if (name != true_name) others.emplace_back(name, movability);
     if (!others.empty()) {
       const auto& [name, movability] = pick(others, rng);
       return {name, movability};
