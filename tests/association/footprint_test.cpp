@@ -67,6 +67,22 @@ TEST(MakeFootprint, RejectsBadArguments) {
 }
 
 // A right triangle of cells (0,0), (4,0), (0,4): its hull holds the 15 cells with x + y <= 4.
+// A 1.2 x 0.8 m pallet at 0.1 m cells, and a diagonal line: the rectangle may turn.
+TEST(FitsRectangle, MeasuresTheCellsInAnyOrientation) {
+  const Footprint pallet = rect(0, 0, 12, 8);
+  EXPECT_TRUE(fits_rectangle(pallet, 0.1, 0.85, 1.25));
+  EXPECT_FALSE(fits_rectangle(pallet, 0.1, 0.75, 1.25));
+  EXPECT_FALSE(fits_rectangle(pallet, 0.1, 0.85, 1.15));
+  // A diagonal line of 21 cells: centres 2.83 m apart, one cell wide across.
+  Footprint diagonal;
+  for (int k = 0; k <= 20; ++k) diagonal.push_back(cell_key(k, k));
+  std::sort(diagonal.begin(), diagonal.end());
+  EXPECT_TRUE(fits_rectangle(diagonal, 0.1, 0.2, 3.0));
+  EXPECT_FALSE(fits_rectangle(diagonal, 0.1, 0.2, 2.8));
+  EXPECT_TRUE(fits_rectangle({}, 0.1, 1.0, 1.0));
+  EXPECT_FALSE(fits_rectangle(pallet, 0.1, 0.0, 4.0));
+}
+
 TEST(HullCells, FillsTheHullOfTheCells) {
   const Footprint corners = {cell_key(0, 0), cell_key(4, 0), cell_key(0, 4)};
   const Footprint filled = hull_cells(corners);

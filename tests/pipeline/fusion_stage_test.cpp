@@ -20,6 +20,7 @@ TEST(FusionStageConfig, BadValuesNameFileLineAndKey) {
            {"fill_hull: true\ntolerance_cells: -1\n", "cfg.yaml:2: tolerance_cells:"},
            {"merge_alike_cells: -2\n", "cfg.yaml:1: merge_alike_cells:"},
            {"grow_gap: -0.1\n", "cfg.yaml:1: grow_gap:"},
+           {"merge_pieces_share: 1.5\n", "cfg.yaml:1: merge_pieces_share:"},
            {"cell_owner: most\n", "cfg.yaml:1: cell_owner:"}}) {
     const std::string what = yaml_error<FusionStageConfig>(text);
     EXPECT_NE(what.find(where), std::string::npos) << what;
@@ -32,6 +33,7 @@ TEST(FusionStageConfig, BadValuesNameFileLineAndKey) {
   core::read_yaml(YAML::Load("merge_alike_cells: -1\ngrow_gap: 0\n"), ok, "cfg.yaml");
   EXPECT_EQ(ok.grow.gap, 0.0);
   EXPECT_EQ(ok.cell_owner, "share");
+  EXPECT_EQ(ok.merge_pieces_share, 0.25);
 }
 
 TEST(EvalStageConfig, NegativeToleranceNamesFileLineAndKey) {

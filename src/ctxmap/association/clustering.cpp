@@ -9,7 +9,6 @@
 
 #include "ctxmap/association/footprint.hpp"
 #include "ctxmap/association/stray_points.hpp"
-#include "ctxmap/core/polygon.hpp"
 #include "ctxmap/core/union_find.hpp"
 
 namespace ctxmap::association {
@@ -119,13 +118,10 @@ void merge_by_overlap(const std::vector<Observation>& observations, const std::v
 bool free_space_consistent(const Footprint& a, const Footprint& b, const FreeSpaceGrid& grid,
                            const ClusteringConfig& config) {
   const Footprint both = footprint_union(a, b);
-  const std::vector<core::Vec2> hull = cell_hull(both);
-  const core::Vec2 sides = core::min_area_box(hull).size;
-  const double res = config.resolution;
-  // + 1: cell centres span one cell less than the cells do.
-  if ((sides.minCoeff() + 1) * res > config.max_object_width ||
-      (sides.maxCoeff() + 1) * res > config.max_object_length)
+  if (!fits_rectangle(both, config.resolution, config.max_object_width, config.max_object_length))
     return false;
+  const std::vector<core::Vec2> hull = cell_hull(both);
+  const double res = config.resolution;
   std::size_t inside = 0, free = 0;
   for (std::int64_t key : hull_cells(both, hull)) {
     if (std::binary_search(both.begin(), both.end(), key)) continue;

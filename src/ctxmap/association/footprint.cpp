@@ -114,4 +114,14 @@ Footprint hull_cells(const Footprint& cells, const std::vector<core::Vec2>& hull
   return out;
 }
 
+bool fits_rectangle(const Footprint& cells, double resolution, double max_width,
+                    double max_length) {
+  if (max_width <= 0 || max_length <= 0) return false;
+  if (cells.empty()) return true;
+  const core::Vec2 sides = core::min_area_box(cell_hull(cells)).size;
+  // + 1: cell centres span one cell less than the cells do.
+  return (sides.minCoeff() + 1) * resolution <= max_width &&
+         (sides.maxCoeff() + 1) * resolution <= max_length;
+}
+
 }  // namespace ctxmap::association

@@ -38,4 +38,8 @@ std::vector<core::Vec2> cell_hull(const Footprint& cells);
 Footprint hull_cells(const Footprint& cells);
 Footprint hull_cells(const Footprint& cells, const std::vector<core::Vec2>& hull);
 
+// Whether the cells fit a rectangle of max_width x max_length metres in some orientation (the
+// minimum-area rectangle of their centres, grown by one cell). A limit <= 0 lets nothing fit.
+bool fits_rectangle(const Footprint& cells, double resolution, double max_width, double max_length);
+
 }  // namespace ctxmap::association

@@ -1,10 +1,11 @@
 #include "ctxmap/fusion/merge.hpp"
 
 #include <algorithm>
-#include <iterator>
 #include <map>
+#include <set>
 #include <unordered_map>
 
+#include "ctxmap/association/footprint.hpp"
 #include "ctxmap/association/observation.hpp"
 #include "ctxmap/core/semantics.hpp"
 #include "ctxmap/core/union_find.hpp"
@@ -46,10 +47,7 @@ std::vector<ObjectLabel> join_sets(const std::vector<ObjectLabel>& objects, core
     ObjectLabel& m = it->second;
     m.instance = std::min(m.instance, objects[i].instance);
     m.views += objects[i].views;
-    association::Footprint u;
-    std::set_union(m.footprint.begin(), m.footprint.end(), objects[i].footprint.begin(),
-                   objects[i].footprint.end(), std::back_inserter(u));
-    m.footprint = std::move(u);
+    m.footprint = association::footprint_union(m.footprint, objects[i].footprint);
     m.cell_hits = add_cell_hits(m.cell_hits, objects[i].cell_hits);
   }
   std::vector<ObjectLabel> out;
@@ -59,29 +57,94 @@ std::vector<ObjectLabel> join_sets(const std::vector<ObjectLabel>& objects, core
   return out;
 }
 
+// A pair of objects that may join, with the strength of the evidence for it.
+struct Candidate {
+  std::size_t a = 0, b = 0;
+  double share = 1.0;  // frames in a common mask / frames with both observed
+  int together = 0;    // frames in a common mask
+};
+
+// Joins the candidates, strongest first, each while the joined footprint stays object-sized.
+std::vector<ObjectLabel> join_candidates(const std::vector<ObjectLabel>& objects,
+                                         std::vector<Candidate> candidates,
+                                         const MergeLimits& limits) {
+  std::sort(candidates.begin(), candidates.end(), [&](const Candidate& x, const Candidate& y) {
+    if (x.share != y.share) return x.share > y.share;
+    if (x.together != y.together) return x.together > y.together;
+    return std::pair(objects[x.a].instance, objects[x.b].instance) <
+           std::pair(objects[y.a].instance, objects[y.b].instance);
+  });
+  const bool limited = limits.max_width > 0 && limits.max_length > 0;
+  core::UnionFind sets(objects.size());
+  std::map<std::size_t, association::Footprint> footprint_of;
+  for (std::size_t i = 0; i < objects.size(); ++i) footprint_of[i] = objects[i].footprint;
+  for (const Candidate& c : candidates) {
+    const std::size_t ra = sets.find(c.a), rb = sets.find(c.b);
+    if (ra == rb) continue;
+    association::Footprint both = association::footprint_union(footprint_of[ra], footprint_of[rb]);
+    if (limited &&
+        !association::fits_rectangle(both, limits.resolution, limits.max_width, limits.max_length))
+      continue;
+    footprint_of.erase(ra);
+    footprint_of.erase(rb);
+    sets.unite(ra, rb);
+    footprint_of[sets.find(ra)] = std::move(both);
+  }
+  return join_sets(objects, sets);
+}
+
+std::size_t count_common(const std::vector<int>& a, const std::vector<int>& b) {
+  std::size_t n = 0;
+  for (std::size_t i = 0, j = 0; i < a.size() && j < b.size();) {
+    if (a[i] < b[j]) {
+      ++i;
+    } else if (b[j] < a[i]) {
+      ++j;
+    } else {
+      ++n, ++i, ++j;
+    }
+  }
+  return n;
+}
+
 }  // namespace
 
 std::vector<ObjectLabel> merge_pieces(const std::vector<ObjectLabel>& objects,
                                       const std::vector<std::vector<std::pair<int, int>>>& masks_of,
-                                      const SameClass& same_class) {
-  core::UnionFind sets(objects.size());
+                                      const std::vector<std::vector<int>>& frames_of,
+                                      const SameClass& same_class, const MergeLimits& limits) {
   std::map<std::pair<int, int>, std::vector<std::size_t>> holders;
   for (std::size_t i = 0; i < objects.size() && i < masks_of.size(); ++i)
     for (const auto& frame_mask : masks_of[i]) holders[frame_mask].push_back(i);
+  // Per pair named alike: the frames in which they held pieces of one mask.
+  std::map<std::pair<std::size_t, std::size_t>, std::set<int>> together;
   for (const auto& [frame_mask, held_by] : holders)
     for (std::size_t a : held_by)
       for (std::size_t b : held_by)
-        if (a < b && named_alike(objects[a], objects[b], same_class)) sets.unite(a, b);
-  return join_sets(objects, sets);
+        if (a < b && named_alike(objects[a], objects[b], same_class))
+          together[{a, b}].insert(frame_mask.first);
+  std::vector<Candidate> candidates;
+  for (const auto& [pair, frames] : together) {
+    const auto [a, b] = pair;
+    const std::size_t both_seen = a < frames_of.size() && b < frames_of.size()
+                                      ? count_common(frames_of[a], frames_of[b])
+                                      : frames.size();
+    // Frames in a common mask are frames with both observed; max() guards inconsistent input.
+    const double share = static_cast<double>(frames.size()) /
+                         static_cast<double>(std::max(both_seen, frames.size()));
+    if (share >= limits.pieces_share)
+      candidates.push_back({a, b, share, static_cast<int>(frames.size())});
+  }
+  return join_candidates(objects, std::move(candidates), limits);
 }
 
 std::vector<ObjectLabel> merge_alike(std::vector<ObjectLabel> objects, int reach,
-                                     const SameClass& same_class) {
+                                     const SameClass& same_class, const MergeLimits& limits) {
   if (reach < 0 || objects.size() < 2) return objects;
-  core::UnionFind sets(objects.size());
   std::unordered_map<std::int64_t, std::vector<std::size_t>> owners;
   for (std::size_t i = 0; i < objects.size(); ++i)
     for (auto key : objects[i].footprint) owners[key].push_back(i);
+  std::set<std::pair<std::size_t, std::size_t>> near;
   for (std::size_t i = 0; i < objects.size(); ++i)
     for (auto key : objects[i].footprint)
       for (int dx = -reach; dx <= reach; ++dx)
@@ -90,9 +153,11 @@ std::vector<ObjectLabel> merge_alike(std::vector<ObjectLabel> objects, int reach
               association::cell_key(association::cell_x(key) + dx, association::cell_y(key) + dy));
           if (it == owners.end()) continue;
           for (std::size_t j : it->second)
-            if (j != i && named_alike(objects[i], objects[j], same_class)) sets.unite(i, j);
+            if (i < j && named_alike(objects[i], objects[j], same_class)) near.emplace(i, j);
         }
-  return join_sets(objects, sets);
+  std::vector<Candidate> candidates;
+  for (const auto& [a, b] : near) candidates.push_back({a, b});
+  return join_candidates(objects, std::move(candidates), limits);
 }
 
 }  // namespace ctxmap::fusion

@@ -1,5 +1,6 @@
 #include "ctxmap/pipeline/fusion_stage.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -94,6 +95,22 @@ std::vector<std::vector<std::pair<int, int>>> masks_of_pieces(
   return masks_of;
 }
 
+// For each cluster, the frames in which it was observed (sorted, unique).
+std::vector<std::vector<int>> frames_of_clusters(
+    const std::vector<association::Cluster>& clusters,
+    const std::vector<association::Observation>& observations) {
+  std::unordered_map<int, int> frame_of;
+  for (const auto& o : observations) frame_of[o.id] = o.frame;
+  std::vector<std::vector<int>> frames(clusters.size());
+  for (std::size_t k = 0; k < clusters.size(); ++k) {
+    for (int id : clusters[k].observations)
+      if (const auto it = frame_of.find(id); it != frame_of.end()) frames[k].push_back(it->second);
+    std::sort(frames[k].begin(), frames[k].end());
+    frames[k].erase(std::unique(frames[k].begin(), frames[k].end()), frames[k].end());
+  }
+  return frames;
+}
+
 // Oracle fusion: the ground truth of the GM points, in the run's map frame.
 std::vector<fusion::PointTruth> point_truth(const io::Recording& oracle, const fs::path& run,
                                             const std::vector<core::Vec2>& gm, double tolerance_m) {
@@ -139,9 +156,15 @@ FuseStageSummary run_fuse_stage(const FusionStageConfig& config,
     observations = association::read_observations(run / "observations.json");
   if (cell_owner != fusion::CellOwner::kViews)
     count_cell_hits(objects, clusters, observations, info.resolution);
+  fusion::MergeLimits limits;
+  limits.pieces_share = config.merge_pieces_share;
+  limits.max_width = clustering.max_object_width;
+  limits.max_length = clustering.max_object_length;
+  limits.resolution = info.resolution;
   if (config.merge_pieces)
-    objects = fusion::merge_pieces(objects, masks_of_pieces(clusters, observations), same_class);
-  objects = fusion::merge_alike(std::move(objects), config.merge_alike_cells, same_class);
+    objects = fusion::merge_pieces(objects, masks_of_pieces(clusters, observations),
+                                   frames_of_clusters(clusters, observations), same_class, limits);
+  objects = fusion::merge_alike(std::move(objects), config.merge_alike_cells, same_class, limits);
   // The laser sees an object's faces from the keyframes only, the GM holds what all scans hit, and
   // objects are compact, so the parts between the faces seen are the object's too.
   if (config.fill_hull)

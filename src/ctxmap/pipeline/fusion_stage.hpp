@@ -21,6 +21,7 @@ struct FusionStageConfig {
   int tolerance_cells = 6;
   int merge_alike_cells = -1;
   bool merge_pieces = true;
+  double merge_pieces_share = 0.25;
   bool fill_hull = true;
   std::string cell_owner = "share";
   // Only grow.gap is a key here: the size limit is association's (run_fuse_stage passes it on).
@@ -42,6 +43,12 @@ void visit_fields(V& v, FusionStageConfig& c) {
           "clusters holding pieces of one mask (perception.split_masks) that the reasoning stage "
           "named alike are one object: the mask showed one thing whose points the laser saw with "
           "a gap (a pallet's stringers, a conveyor's two sides)");
+  v.field("merge_pieces_share", c.merge_pieces_share,
+          "merge_pieces: two clusters join only when they held pieces of one mask in at least "
+          "this share of the frames in which both were observed, and the joined object fits "
+          "association.max_object_width x max_object_length; a far view's one mask over a row of "
+          "touching pallets does not join what the nearer views show apart; 0: any common mask",
+          core::in_range(0.0, 1.0));
   v.field("fill_hull", c.fill_hull,
           "a cluster covers the convex hull of its footprint, not only the cells its observations "
           "hit (the GM holds what every scan hit; keyframes saw a part)");
