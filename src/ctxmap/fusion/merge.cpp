@@ -76,12 +76,16 @@ std::vector<ObjectLabel> join_candidates(const std::vector<ObjectLabel>& objects
   });
   const bool limited = limits.max_width > 0 && limits.max_length > 0;
   core::UnionFind sets(objects.size());
+  // The footprints of the sets joined so far, by root; a root not here is an object alone.
   std::map<std::size_t, association::Footprint> footprint_of;
-  for (std::size_t i = 0; i < objects.size(); ++i) footprint_of[i] = objects[i].footprint;
+  const auto footprint = [&](std::size_t root) -> const association::Footprint& {
+    const auto it = footprint_of.find(root);
+    return it != footprint_of.end() ? it->second : objects[root].footprint;
+  };
   for (const Candidate& c : candidates) {
     const std::size_t ra = sets.find(c.a), rb = sets.find(c.b);
     if (ra == rb) continue;
-    association::Footprint both = association::footprint_union(footprint_of[ra], footprint_of[rb]);
+    association::Footprint both = association::footprint_union(footprint(ra), footprint(rb));
     if (limited &&
         !association::fits_rectangle(both, limits.resolution, limits.max_width, limits.max_length))
       continue;

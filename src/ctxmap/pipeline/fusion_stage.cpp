@@ -63,12 +63,19 @@ std::vector<fusion::ObjectLabel> cluster_objects(
   return objects;
 }
 
+// The observations by id, as clusters list them.
+using ObservationIndex = std::unordered_map<int, const association::Observation*>;
+
+ObservationIndex index_observations(const std::vector<association::Observation>& observations) {
+  ObservationIndex by_id;
+  for (const auto& o : observations) by_id[o.id] = &o;
+  return by_id;
+}
+
 // For each cluster, how many of its observations had a point in each cell.
 void count_cell_hits(std::vector<fusion::ObjectLabel>& objects,
                      const std::vector<association::Cluster>& clusters,
-                     const std::vector<association::Observation>& observations, double resolution) {
-  std::unordered_map<int, const association::Observation*> by_id;
-  for (const auto& o : observations) by_id[o.id] = &o;
+                     const ObservationIndex& by_id, double resolution) {
   for (std::size_t k = 0; k < clusters.size() && k < objects.size(); ++k) {
     std::map<std::int64_t, int> hits;
     for (int id : clusters[k].observations) {
@@ -83,10 +90,7 @@ void count_cell_hits(std::vector<fusion::ObjectLabel>& objects,
 
 // For each cluster, the (frame, mask) pairs whose pieces it holds.
 std::vector<std::vector<std::pair<int, int>>> masks_of_pieces(
-    const std::vector<association::Cluster>& clusters,
-    const std::vector<association::Observation>& observations) {
-  std::unordered_map<int, const association::Observation*> by_id;
-  for (const auto& o : observations) by_id[o.id] = &o;
+    const std::vector<association::Cluster>& clusters, const ObservationIndex& by_id) {
   std::vector<std::vector<std::pair<int, int>>> masks_of(clusters.size());
   for (std::size_t k = 0; k < clusters.size(); ++k)
     for (int id : clusters[k].observations)
@@ -96,15 +100,12 @@ std::vector<std::vector<std::pair<int, int>>> masks_of_pieces(
 }
 
 // For each cluster, the frames in which it was observed (sorted, unique).
-std::vector<std::vector<int>> frames_of_clusters(
-    const std::vector<association::Cluster>& clusters,
-    const std::vector<association::Observation>& observations) {
-  std::unordered_map<int, int> frame_of;
-  for (const auto& o : observations) frame_of[o.id] = o.frame;
+std::vector<std::vector<int>> frames_of_clusters(const std::vector<association::Cluster>& clusters,
+                                                 const ObservationIndex& by_id) {
   std::vector<std::vector<int>> frames(clusters.size());
   for (std::size_t k = 0; k < clusters.size(); ++k) {
     for (int id : clusters[k].observations)
-      if (const auto it = frame_of.find(id); it != frame_of.end()) frames[k].push_back(it->second);
+      if (const auto it = by_id.find(id); it != by_id.end()) frames[k].push_back(it->second->frame);
     std::sort(frames[k].begin(), frames[k].end());
     frames[k].erase(std::unique(frames[k].begin(), frames[k].end()), frames[k].end());
   }
@@ -154,16 +155,17 @@ FuseStageSummary run_fuse_stage(const FusionStageConfig& config,
   std::vector<association::Observation> observations;
   if (config.merge_pieces || cell_owner != fusion::CellOwner::kViews)
     observations = association::read_observations(run / "observations.json");
+  const ObservationIndex by_id = index_observations(observations);
   if (cell_owner != fusion::CellOwner::kViews)
-    count_cell_hits(objects, clusters, observations, info.resolution);
+    count_cell_hits(objects, clusters, by_id, info.resolution);
   fusion::MergeLimits limits;
   limits.pieces_share = config.merge_pieces_share;
   limits.max_width = clustering.max_object_width;
   limits.max_length = clustering.max_object_length;
   limits.resolution = info.resolution;
   if (config.merge_pieces)
-    objects = fusion::merge_pieces(objects, masks_of_pieces(clusters, observations),
-                                   frames_of_clusters(clusters, observations), same_class, limits);
+    objects = fusion::merge_pieces(objects, masks_of_pieces(clusters, by_id),
+                                   frames_of_clusters(clusters, by_id), same_class, limits);
   objects = fusion::merge_alike(std::move(objects), config.merge_alike_cells, same_class, limits);
   // The laser sees an object's faces from the keyframes only, the GM holds what all scans hit, and
   // objects are compact, so the parts between the faces seen are the object's too.
