@@ -277,5 +277,17 @@ TEST(PerceptionStage, StagesValidateTheirConfigFirst) {
   }
 }
 
+TEST(PerceptionStage, SeesOverBareMasksOnlyWithWholeObjectMasksUnlessTold) {
+  PerceptionConfig c;
+  EXPECT_FALSE(sees_over_bare_masks(c));  // the built-in segmenter
+  c.segmentation.backend = "oracle";
+  EXPECT_TRUE(sees_over_bare_masks(c));
+  c.see_over_bare_masks = "off";
+  EXPECT_FALSE(sees_over_bare_masks(c));
+  c.segmentation.backend = "graph";
+  c.see_over_bare_masks = "on";
+  EXPECT_TRUE(sees_over_bare_masks(c));
+}
+
 }  // namespace
 }  // namespace ctxmap::pipeline

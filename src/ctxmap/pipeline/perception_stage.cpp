@@ -115,7 +115,8 @@ KeyframeResult process_keyframe(const KeyframeInputs& in, std::size_t f, const c
     perception::append_map_points(in.map_points, pose, calib, config.map_points_range, points);
   auto projected = perception::project_points(points, calib, config.projection);
   if (config.see_over_occluders)
-    perception::see_over_occluders(projected, masks.masks, config.projection.depth_margin);
+    perception::see_over_occluders(projected, masks.masks, config.projection.depth_margin,
+                                   sees_over_bare_masks(config));
   if (!gt.empty()) {
     // The correspondence figures are about the scan: map points carry no beam labels.
     std::vector<perception::ProjectedPoint> scan;
@@ -184,6 +185,11 @@ SegmentStageSummary write_segment_outputs(std::vector<KeyframeResult>& results,
 }
 
 }  // namespace
+
+bool sees_over_bare_masks(const PerceptionConfig& config) {
+  if (config.see_over_bare_masks == "auto") return config.segmentation.backend == "oracle";
+  return config.see_over_bare_masks == "on";
+}
 
 bool splits_masks(const PerceptionConfig& config) {
   if (config.split_masks == "auto") return config.segmentation.backend == "graph";

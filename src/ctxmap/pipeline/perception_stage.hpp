@@ -41,6 +41,7 @@ struct PerceptionConfig {
   bool map_points = true;
   double map_points_range = 10.0;
   bool see_over_occluders = true;
+  std::string see_over_bare_masks = "auto";  // auto | on | off
   double behind_object_margin = 1.5;
   std::string split_masks = "auto";  // auto | on | off
   double split_gap = 0.3;
@@ -49,6 +50,8 @@ struct PerceptionConfig {
 
 // Whether the segment stage splits masks into pieces under this config (split_masks).
 bool splits_masks(const PerceptionConfig& config);
+// Whether seeing over occluders also trusts masks that see nothing directly (see_over_bare_masks).
+bool sees_over_bare_masks(const PerceptionConfig& config);
 
 template <class V>
 void visit_fields(V& v, PerceptionConfig& c) {
@@ -70,6 +73,14 @@ void visit_fields(V& v, PerceptionConfig& c) {
           "of the hiding surface lies in and its depth lies within depth_margin of what that mask "
           "sees directly: the image shows another object than the occluder there, at the point's "
           "depth, so the camera looks over a low object (a box, a pallet) at it");
+  v.choice("see_over_bare_masks", c.see_over_bare_masks, {"auto", "on", "off"},
+           "see_over_occluders for a mask that sees nothing directly (the laser hits only the "
+           "occluder: a charging station behind a pallet jack): its hidden points are kept when, "
+           "going down the image from the point, the occluder's own mask is the first mask met, "
+           "so the mask rises right behind the occluder's visible top; auto: on for the oracle's "
+           "whole-object masks, off for the built-in segmenter, whose masks often cover only an "
+           "occluder's upper part (a jack's handle above its base) and would let what stands "
+           "behind the occluder through");
   v.field("behind_object_margin", c.behind_object_margin,
           "[m] a point does not join a mask whose object stands more than this in front of it: "
           "the mask reaches lower in the image, in the point's column, than the floor this far in "
