@@ -5,7 +5,9 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -233,31 +235,38 @@ TEST(ReasoningStage, GeminiRouteAndSingleView) {
   ::unsetenv("CTXMAP_TEST_GEMINI_KEY");
 }
 
-// Green pixels (the mask's fill and outline) in the full-frame half of each view sent.
-std::vector<int> green_pixels_per_request(const FakeVlmServer& server) {
-  std::vector<int> out;
+// The share of the full-frame view's pixels that are green (the mask's fill and outline), per view
+// sent. The composite is scaled to max_side by its longest side, and its width depends on the
+// crop's, so the full view's size in the sent image differs between views: it is the composite's
+// height times the frame's aspect.
+std::vector<double> green_share_per_request(const FakeVlmServer& server, double frame_aspect) {
+  std::vector<double> out;
   for (const auto& q : server.requests()) {
-    int green = 0;
+    int green = 0, pixels = 0;
     for (const auto& part : q.body["messages"][0]["content"]) {
       if (part.value("type", "") != "image_url") continue;
       const std::string url = part["image_url"]["url"];
       const auto bytes = reasoning::testing::base64_decode(url.substr(url.find(',') + 1));
       const std::vector<std::uint8_t> buf(bytes->begin(), bytes->end());
       const cv::Mat img = cv::imdecode(buf, cv::IMREAD_COLOR);
+      // One column short of the seam, so the separator's resampled edge does not count.
+      const int full_width =
+          std::min(img.cols, static_cast<int>(std::floor(img.rows * frame_aspect)) - 1);
+      pixels += img.rows * full_width;
       for (int y = 0; y < img.rows; ++y)
-        for (int x = 0; x < img.cols / 2; ++x) {
+        for (int x = 0; x < full_width; ++x) {
           const cv::Vec3b p = img.at<cv::Vec3b>(y, x);
           green += p[1] > p[2] + 60 && p[1] > p[0] + 60 ? 1 : 0;
         }
     }
-    out.push_back(green);
+    out.push_back(pixels > 0 ? static_cast<double>(green) / pixels : 0.0);
   }
   return out;
 }
 
 // A piece of a mask (Observation::columns) is shown alone: the view highlights the mask only in
 // the piece's columns. Every observation made a piece of its mask's first 4 columns: no view shows
-// more green than the whole mask's, and the wide masks' views less than half.
+// more of its full frame green than the whole mask's, and the wide masks' views less than half.
 TEST(ReasoningStage, PiecesAreShownAlone) {
   auto green = [](bool pieces) {
     TempRun run;
@@ -281,14 +290,15 @@ TEST(ReasoningStage, PiecesAreShownAlone) {
     for (int k = 0; k < clusters; ++k) server.push({.body = answer("pallet", "movable")});
     run_reason_stage(demo(), c, run.path());
     for (const auto& v : server.violations()) ADD_FAILURE() << v;
-    return green_pixels_per_request(server);
+    const auto& camera = demo().calibration().camera;
+    return green_share_per_request(server, static_cast<double>(camera.width) / camera.height);
   };
   const auto whole = green(false), pieces = green(true);
   ASSERT_EQ(whole.size(), pieces.size());
   ASSERT_GE(whole.size(), 15u);
   int much_less = 0;
   for (std::size_t k = 0; k < whole.size(); ++k) {
-    EXPECT_LE(pieces[k], whole[k] + 5) << "request " << k;  // a few pixels of JPEG noise
+    EXPECT_LE(pieces[k], whole[k] * 1.05 + 1e-4) << "request " << k;  // JPEG noise at the edge
     much_less += 2 * pieces[k] < whole[k] ? 1 : 0;
   }
   EXPECT_GE(much_less, 10);
