@@ -1,6 +1,7 @@
 #include "ctxmap/fusion/merge.hpp"
 
 #include <algorithm>
+#include <iterator>
 #include <map>
 #include <set>
 #include <unordered_map>
@@ -98,17 +99,9 @@ std::vector<ObjectLabel> join_candidates(const std::vector<ObjectLabel>& objects
 }
 
 std::size_t count_common(const std::vector<int>& a, const std::vector<int>& b) {
-  std::size_t n = 0;
-  for (std::size_t i = 0, j = 0; i < a.size() && j < b.size();) {
-    if (a[i] < b[j]) {
-      ++i;
-    } else if (b[j] < a[i]) {
-      ++j;
-    } else {
-      ++n, ++i, ++j;
-    }
-  }
-  return n;
+  std::vector<int> common;
+  std::set_intersection(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(common));
+  return common.size();
 }
 
 }  // namespace
