@@ -32,6 +32,7 @@ pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
 pkg_check_modules(LZ4 REQUIRED IMPORTED_TARGET liblz4)
 pkg_check_modules(SQLITE3 REQUIRED IMPORTED_TARGET sqlite3)
 include(cmake/ctxmap_ros1.cmake)
+include(cmake/ctxmap_onnxruntime.cmake)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 
@@ -47,6 +48,7 @@ ctxmap_module(sim DEPS ctxmap_core ctxmap_io ${OpenCV_LIBS} TBB::tbb)
 ctxmap_module(slam DEPS ctxmap_core ctxmap_io ${OpenCV_LIBS} TBB::tbb)
 ctxmap_module(association DEPS ctxmap_core ctxmap_io)
 ctxmap_module(perception DEPS ctxmap_core ctxmap_io ctxmap_association ${OpenCV_LIBS} TBB::tbb)
+ctxmap_onnxruntime_sources(perception)
 ctxmap_module(reasoning DEPS ctxmap_core ctxmap_io ctxmap_perception ctxmap_association ${OpenCV_LIBS} yaml-cpp nlohmann_json::nlohmann_json CURL::libcurl OpenSSL::Crypto)
 ctxmap_module(fusion DEPS ctxmap_core ctxmap_io ctxmap_association)
 ctxmap_module(eval DEPS ctxmap_core ctxmap_io ctxmap_association ctxmap_fusion)
@@ -55,7 +57,9 @@ ctxmap_module(pipeline DEPS ctxmap_core ctxmap_io ctxmap_bag ctxmap_sim ctxmap_s
 
 # Prompts, the ontology and scenes are found at run time relative to the executable
 # (core/resources.hpp). Only that one file knows the checkout, as a fallback for binaries that run
-# from this build tree; every other object stays independent of where the checkout lies.
+# from this build tree; every other object stays independent of where the checkout lies, except
+# perception/onnx_session.cpp, which defaults to the ONNX Runtime library found at configure time
+# (cmake/ctxmap_onnxruntime.cmake; .deps/onnxruntime is in the checkout).
 set_source_files_properties(src/ctxmap/core/resources.cpp PROPERTIES COMPILE_DEFINITIONS
   "CTXMAP_BUILD_DIR=\"${PROJECT_BINARY_DIR}\";CTXMAP_SOURCE_TREE=\"${PROJECT_SOURCE_DIR}\"")
 

@@ -21,3 +21,9 @@ target_link_libraries(bench_parsers PRIVATE GTest::gtest)
 
 # The bag benchmark writes its bags into the tests' TempDir (removed at exit).
 target_include_directories(bench_bag PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+
+# The SAM benchmark writes the tests' tiny models, records the demo hall as the tests do, and runs
+# the ctxmap binary for the pipeline's metrics with a real model.
+target_include_directories(bench_sam PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+target_compile_definitions(bench_sam PRIVATE CTXMAP_BINARY="$<TARGET_FILE:ctxmap>")
+add_dependencies(bench_sam ctxmap)

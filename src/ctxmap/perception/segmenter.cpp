@@ -7,6 +7,7 @@
 #include "ctxmap/core/error.hpp"
 #include "ctxmap/perception/graph_segmenter.hpp"
 #include "ctxmap/perception/oracle_segmenter.hpp"
+#include "ctxmap/perception/sam_segmenter.hpp"
 
 namespace ctxmap::perception {
 
@@ -20,6 +21,7 @@ std::unique_ptr<Segmenter> make_segmenter(const SegmenterConfig& config) {
   static const std::map<std::string, Factory> factories = {
       {"graph", [](const SegmenterConfig& c) { return std::make_unique<GraphSegmenter>(c); }},
       {"oracle", [](const SegmenterConfig& c) { return std::make_unique<OracleSegmenter>(c); }},
+      {"sam", [](const SegmenterConfig& c) { return std::make_unique<SamSegmenter>(c); }},
   };
   const auto it = factories.find(config.backend);
   if (it == factories.end())

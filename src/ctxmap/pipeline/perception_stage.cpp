@@ -84,6 +84,7 @@ struct KeyframeInputs {
 
 // The masks of keyframe f, against the ground-truth masks when given.
 perception::FrameMasks segment_image(const KeyframeInputs& in, std::size_t f, const cv::Mat& gt,
+                                     const std::vector<perception::ProjectedPoint>& projected,
                                      KeyframeResult& r) {
   const core::Calibration& calib = in.rec.calibration();
   const cv::Mat image = in.rec.load_image(f);
@@ -97,7 +98,7 @@ perception::FrameMasks segment_image(const KeyframeInputs& in, std::size_t f, co
   masks.frame = in.rec.frames()[f].index;
   masks.width = image.cols;
   masks.height = image.rows;
-  masks.masks = in.segmenter.segment(image, gt);
+  masks.masks = in.segmenter.segment_frame({image, gt, &projected, &calib});
   if (!gt.empty())
     r.quality = perception::evaluate_mask_quality(masks.masks, gt, in.config.segmentation.min_area);
   return masks;
@@ -108,12 +109,12 @@ KeyframeResult process_keyframe(const KeyframeInputs& in, std::size_t f, const c
   const core::Calibration& calib = in.rec.calibration();
   const PerceptionConfig& config = in.config;
   const cv::Mat gt = in.has_gt_masks ? in.rec.load_gt_mask(f) : cv::Mat();
-  const perception::FrameMasks masks = segment_image(in, f, gt, r);
-
   std::vector<perception::LaserPoint> points = perception::laser_points(in.rec, f);
   if (config.map_points)
     perception::append_map_points(in.map_points, pose, calib, config.map_points_range, points);
+  // Before the masks: the laser-prompted segmenter prompts at the kept scan points.
   auto projected = perception::project_points(points, calib, config.projection);
+  const perception::FrameMasks masks = segment_image(in, f, gt, projected, r);
   if (config.see_over_occluders)
     perception::see_over_occluders(projected, masks.masks, config.projection.depth_margin,
                                    sees_over_bare_masks(config));
@@ -142,7 +143,9 @@ KeyframeResult process_keyframe(const KeyframeInputs& in, std::size_t f, const c
 // and perception_metrics.json.
 SegmentStageSummary write_segment_outputs(std::vector<KeyframeResult>& results,
                                           const core::Trajectory& kf_poses,
-                                          const PerceptionConfig& config, const fs::path& run) {
+                                          const PerceptionConfig& config,
+                                          const perception::SegmenterStats& segmenter_stats,
+                                          const fs::path& run) {
   fs::create_directories(run / "masks");
   fs::create_directories(run / "correspondences");
   std::vector<association::Observation> observations;
@@ -172,6 +175,19 @@ SegmentStageSummary write_segment_outputs(std::vector<KeyframeResult>& results,
                   {"masks", s.masks},
                   {"observations", s.observations},
                   {"segmenter", config.segmentation.backend}};
+  s.segmenter = segmenter_stats;
+  if (segmenter_stats.model) {
+    const double images = std::max<long>(1, segmenter_stats.images);
+    metrics["model"] = {{"prompts", config.segmentation.sam.prompts},
+                        {"images", segmenter_stats.images},
+                        {"encodes", segmenter_stats.encodes},
+                        {"decodes", segmenter_stats.decodes},
+                        {"decodes_per_image", segmenter_stats.decodes / images},
+                        {"masks_per_image", s.masks / images},
+                        {"encoder_s_per_image", segmenter_stats.encoder_s / images},
+                        {"decoder_s_per_image", segmenter_stats.decoder_s / images},
+                        {"segment_s_per_image", segmenter_stats.segment_s / images}};
+  }
   if (!qualities.empty()) {
     s.mask_quality = perception::aggregate(qualities).mean_best_iou;
     s.correspondence_before = before.accuracy();
@@ -206,6 +222,7 @@ SegmentStageSummary run_segment_stage(const io::Recording& rec, const core::Traj
   const std::vector<std::size_t> keyframes =
       perception::select_keyframes(rec, poses, config.keyframes);
   const auto segmenter = perception::make_segmenter(config.segmentation);
+  segmenter->check_image_size({rec.calibration().camera.width, rec.calibration().camera.height});
   std::vector<perception::MapPoint> map_points;
   if (config.map_points && fs::exists(run / "gm_points.csv"))
     map_points = labelled_map_points(rec, poses, run / "gm_points.csv", truth_tolerance_m);
@@ -222,7 +239,7 @@ SegmentStageSummary run_segment_stage(const io::Recording& rec, const core::Traj
 
   core::Trajectory kf_poses;
   for (std::size_t f : keyframes) kf_poses.push_back(poses[f]);
-  SegmentStageSummary s = write_segment_outputs(results, kf_poses, config, run);
+  SegmentStageSummary s = write_segment_outputs(results, kf_poses, config, segmenter->stats(), run);
   s.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return s;
 }

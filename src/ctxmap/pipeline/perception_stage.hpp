@@ -15,7 +15,9 @@
 //   clusters.json                  clusters: members (frame, mask), footprint, centroid
 //                                  (association/cluster_io.hpp)
 //   cluster_metrics.json           clustering metrics against ground truth
-//   perception_metrics.json        stage metrics against ground truth (when the recording has it)
+//   perception_metrics.json        stage metrics against ground truth (when the recording has it);
+//                                  with backend sam also "model": prompts, images, encodes,
+//                                  decodes (per image), masks per image, encoder and decoder time
 
 #include <filesystem>
 #include <optional>
@@ -122,6 +124,7 @@ struct SegmentStageSummary {
   // Against ground truth, when the recording has it.
   std::optional<double> mask_quality;  // mean best IoU over visible instances
   std::optional<double> correspondence_before, correspondence_after;  // overlap filter off / on
+  perception::SegmenterStats segmenter;  // encodes, decodes, model time (backend sam)
   double wall_s = 0.0;
 };
 

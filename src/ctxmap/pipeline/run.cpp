@@ -12,6 +12,7 @@
 #include "ctxmap/io/recording.hpp"
 #include "ctxmap/io/recording_files.hpp"
 #include "ctxmap/io/true_trajectory.hpp"
+#include "ctxmap/perception/sam_model.hpp"
 #include "ctxmap/pipeline/eval_stage.hpp"
 #include "ctxmap/pipeline/fusion_stage.hpp"
 #include "ctxmap/pipeline/import_stage.hpp"
@@ -89,6 +90,13 @@ Stage segment_stage(const RunContext& c) {
   // Ground truth labels the map points and the observations (stage metrics, oracles).
   s.inputs.recording_files =
       recording_inputs(c, {.scans = true, .images = true, .ground_truth = true});
+  // A model file replaced under the same name is a changed input (external weight files next to
+  // a model are not tracked: docs/segmentation.md).
+  const auto& segmentation = c.config.perception.segmentation;
+  if (segmentation.backend == "sam")
+    for (const std::string& model :
+         {segmentation.sam.model.encoder, segmentation.sam.model.decoder})
+      if (!model.empty()) s.inputs.resources.push_back(fs::absolute(model));
   s.run = [&c] {
     const auto poses = recording_poses(c.rec, c.out / "poses.csv");
     const auto r =
@@ -98,6 +106,8 @@ Stage segment_stage(const RunContext& c) {
       j["mask_quality"] = *r.mask_quality;
       j["correspondence_filter"] = *r.correspondence_after;
     }
+    if (r.segmenter.model && r.segmenter.images > 0)
+      j["decodes_per_image"] = static_cast<double>(r.segmenter.decodes) / r.segmenter.images;
     return StageOutcome{j};
   };
   return s;
@@ -283,6 +293,8 @@ std::vector<StageReport> run_on_recording(const fs::path& recording_dir, const f
             " VLM backend answers from ground-truth masks, which this recording has none of: "
             "set reasoning.backend.backend to openai or gemini (docs/reasoning.md)",
         {recording_dir.string(), 0, "reasoning.backend.backend"});
+  if (config.perception.segmentation.backend == "sam")
+    perception::check_sam_available(config.perception.segmentation.sam.model);
   const auto stages = pipeline_stages(rec, out, config, options);
   // eval is numbered whether it runs or not.
   stage_options.total = stage_options.first_number - 1 + stages.size() + (has_gt ? 0 : 1);
