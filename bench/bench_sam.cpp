@@ -147,15 +147,38 @@ class TruthModel : public perception::PromptableModel {
   };
 };
 
-// Mean best IoU over the keyframes' visible instances, and decodes per image, with the ground
-// truth as the decoder: prompted by the grid (laser == nullptr) or by the laser.
-std::pair<double, double> truth_coverage(const io::Recording& rec, const core::Trajectory& poses,
-                                         const perception::LaserPromptConfig* laser) {
+// The ground truth keeping only the instances with a kept scan point in this frame: the objects
+// that can label map points (what stands only above or below the scan plane never reaches the 2D
+// map, whatever its mask).
+cv::Mat scanned_truth(const cv::Mat& gt, const std::vector<perception::ProjectedPoint>& projected) {
+  std::set<int> seen;
+  for (const auto& p : projected) {
+    if (p.point.laser < 0 || !p.kept) continue;
+    const int u = static_cast<int>(std::floor(p.pixel.x() + 0.5));
+    const int v = static_cast<int>(std::floor(p.pixel.y() + 0.5));
+    if (u >= 0 && v >= 0 && u < gt.cols && v < gt.rows) seen.insert(gt.at<std::uint16_t>(v, u));
+  }
+  cv::Mat out = gt.clone();
+  out.forEach<std::uint16_t>([&](std::uint16_t& id, const int*) {
+    if (!seen.count(id)) id = 0;
+  });
+  return out;
+}
+
+struct Coverage {
+  double visible = 0.0;  // mean best IoU over visible instances
+  double scanned = 0.0;  // over the instances the scan sees
+  double decodes = 0.0;  // per image
+};
+
+// With the ground truth as the decoder: prompted by the grid (laser == nullptr) or by the laser.
+Coverage truth_coverage(const io::Recording& rec, const core::Trajectory& poses,
+                        const perception::LaserPromptConfig* laser) {
   TruthModel model;
   const perception::AmgConfig amg;
   const perception::ProjectionConfig projection;
   const int min_area = perception::SegmenterConfig{}.min_area;
-  std::vector<perception::MaskQuality> quality;
+  std::vector<perception::MaskQuality> quality, scanned;
   perception::AmgStats stats;
   const auto keyframes = perception::select_keyframes(rec, poses, perception::KeyframeConfig{});
   for (std::size_t f : keyframes) {
@@ -163,9 +186,9 @@ std::pair<double, double> truth_coverage(const io::Recording& rec, const core::T
     const cv::Mat image = rec.load_image(f);
     perception::AmgStats s;
     std::vector<perception::Mask> masks;
+    const auto projected =
+        perception::project_points(perception::laser_points(rec, f), rec.calibration(), projection);
     if (laser) {
-      const auto projected = perception::project_points(perception::laser_points(rec, f),
-                                                        rec.calibration(), projection);
       const auto prompts = perception::laser_prompts(projected, rec.calibration(), *laser);
       masks = perception::masks_from_prompts(model, image, prompts, amg, &s);
     } else {
@@ -173,17 +196,23 @@ std::pair<double, double> truth_coverage(const io::Recording& rec, const core::T
     }
     stats += s;
     quality.push_back(perception::evaluate_mask_quality(masks, model.truth, min_area));
+    scanned.push_back(
+        perception::evaluate_mask_quality(masks, scanned_truth(model.truth, projected), min_area));
   }
   return {perception::aggregate(quality).mean_best_iou,
+          perception::aggregate(scanned).mean_best_iou,
           double(stats.decodes) / std::max<std::size_t>(1, keyframes.size())};
 }
 
 void truth_table(const io::Recording& rec, const core::Trajectory& poses) {
   fmt::print(
-      "\nWith the ground truth as the decoder (a perfect SAM): mean best IoU over visible "
-      "instances\n\n| prompts | decodes / image | mean best IoU |\n|---|---|---|\n");
-  const auto grid = truth_coverage(rec, poses, nullptr);
-  fmt::print("| grid 32 x 32 | {:.1f} | {:.3f} |\n", grid.second, grid.first);
+      "\nWith the ground truth as the decoder (a perfect SAM): mean best IoU over the visible "
+      "instances, and over those the scan sees\n\n| prompts | decodes / image | mean best IoU, "
+      "visible | mean best IoU, scanned |\n|---|---|---|---|\n");
+  const auto row = [](const std::string& name, const Coverage& c) {
+    fmt::print("| {} | {:.1f} | {:.3f} | {:.3f} |\n", name, c.decodes, c.visible, c.scanned);
+  };
+  row("grid 32 x 32", truth_coverage(rec, poses, nullptr));
   struct Variant {
     std::string name;
     perception::LaserPromptConfig config;
@@ -216,10 +245,7 @@ void truth_table(const io::Recording& rec, const core::Trajectory& poses) {
     c.box = true;
     variants.push_back({"laser, box on", c});
   }
-  for (const Variant& v : variants) {
-    const auto r = truth_coverage(rec, poses, &v.config);
-    fmt::print("| {} | {:.1f} | {:.3f} |\n", v.name, r.second, r.first);
-  }
+  for (const Variant& v : variants) row(v.name, truth_coverage(rec, poses, &v.config));
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "ctxmap/perception/onnx_session.hpp"
@@ -88,6 +89,25 @@ TEST(SamCli, AModelWithTheWrongContractOrNoFileIsOneLineAndNoMasks) {
   EXPECT_NE(r.code, 0);
   EXPECT_NE(r.out.find("backend sam needs sam.encoder and sam.decoder"), std::string::npos)
       << r.out;
+}
+
+// The whole pipeline on the tiny models' masks (discs around laser points): every stage after
+// segment consumes them as it consumes any segmenter's.
+TEST(SamCli, TheWholePipelineRunsOnSamMasks) {
+  if (!ctxmap::perception::built_with_onnxruntime()) GTEST_SKIP() << "built without ONNX Runtime";
+  const SamCliRun s;
+  const auto r = ctxmap::testing::run_command(
+      std::string(CTXMAP_BINARY) + " run --oracle-poses --recording " +
+      ctxmap::testing::demo_recording().string() + " --out " + s.run.string() + " --config " +
+      s.config.string() + " 2>&1");
+  ASSERT_EQ(r.code, 0) << r.out;
+  for (const char* f : {"masks", "observations.json", "clusters.json", "semantic_map.ply",
+                        "objects.json", "metrics.json"})
+    EXPECT_TRUE(fs::exists(s.run / f)) << f;
+  const auto metrics = nlohmann::json::parse(std::ifstream(s.run / "perception_metrics.json"));
+  EXPECT_EQ(metrics["model"]["prompts"], "laser");
+  EXPECT_GT(metrics["model"]["decodes_per_image"].get<double>(), 0.0);
+  EXPECT_LE(metrics["model"]["decodes_per_image"].get<double>(), 102.4);
 }
 
 }  // namespace
