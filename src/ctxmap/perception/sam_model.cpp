@@ -203,6 +203,110 @@ std::unique_ptr<PromptableModel::Embedding> SamModel::encode(const cv::Mat& bgr)
   return e;
 }
 
+namespace {
+
+// A prompt's points in the decoder's 1024 frame (x, y, label): its points, then a box's corners
+// (labels 2, 3) or, for sam, the official decoder's "no box" padding point (0, 0, -1); sam2's
+// decoder adds its own.
+using DecoderPoint = std::array<float, 3>;
+std::vector<DecoderPoint> decoder_points(const Prompt& p, double sx, double sy, bool sam2) {
+  std::vector<DecoderPoint> pts;
+  for (std::size_t i = 0; i < p.points.size(); ++i)
+    pts.push_back({static_cast<float>(p.points[i].x() * sx),
+                   static_cast<float>(p.points[i].y() * sy),
+                   static_cast<float>(i < p.labels.size() ? p.labels[i] : 1)});
+  if (p.box) {
+    pts.push_back({static_cast<float>(p.box->x * sx), static_cast<float>(p.box->y * sy), 2.0f});
+    pts.push_back({static_cast<float>((p.box->x + p.box->width) * sx),
+                   static_cast<float>((p.box->y + p.box->height) * sy), 3.0f});
+  } else if (!sam2) {
+    pts.push_back({0.0f, 0.0f, -1.0f});
+  }
+  return pts;
+}
+
+// One decoder run's prompts: consecutive prompts with as many points as the first (one tensor
+// shape), flattened.
+struct DecoderBatch {
+  std::vector<std::size_t> prompts;  // indices into the prompts decoded
+  std::vector<float> coords, labels;
+  std::int64_t points = 0;  // per prompt
+  void add(std::size_t prompt, const std::vector<DecoderPoint>& pts) {
+    prompts.push_back(prompt);
+    for (const auto& p : pts) {
+      coords.push_back(p[0]);
+      coords.push_back(p[1]);
+      labels.push_back(p[2]);
+    }
+  }
+};
+
+// The decoder's inputs for a batch; they point into `batch`, `e` and `orig`.
+std::vector<OnnxSession::Input> decoder_inputs(const SamEmbedding& e, const DecoderBatch& batch,
+                                               bool sam2, const std::array<float, 2>& orig) {
+  const auto b = static_cast<std::int64_t>(batch.prompts.size());
+  // No mask prompt: has_mask_input 0 as one element, which the exported graphs broadcast over
+  // the batch (a [B] tensor would broadcast against the embedding's last axis instead). SAM 2's
+  // export sizes its dense embedding by mask_input's batch, SAM's by the image's.
+  const std::int64_t mask_batch = sam2 ? b : 1;
+  std::vector<OnnxSession::Input> inputs;
+  if (sam2) {
+    inputs = {{"image_embed", TensorType::kFloat, {1, 256, 64, 64}, e.embed.data},
+              {"high_res_feats_0", TensorType::kFloat, {1, 32, 256, 256}, e.feats0.data},
+              {"high_res_feats_1", TensorType::kFloat, {1, 64, 128, 128}, e.feats1.data}};
+  } else {
+    inputs = {{"image_embeddings", TensorType::kFloat, {1, 256, 64, 64}, e.embed.data},
+              {"orig_im_size", TensorType::kFloat, {2}, orig.data()}};
+  }
+  inputs.push_back({"point_coords", TensorType::kFloat, {b, batch.points, 2}, batch.coords.data()});
+  inputs.push_back({"point_labels", TensorType::kFloat, {b, batch.points}, batch.labels.data()});
+  inputs.push_back({"mask_input",
+                    TensorType::kFloat,
+                    {mask_batch, 1, kLowRes, kLowRes},
+                    zeros(static_cast<std::size_t>(mask_batch) * kLowRes * kLowRes)});
+  inputs.push_back({"has_mask_input", TensorType::kFloat, {1}, zeros(1)});
+  return inputs;
+}
+
+// Each prompt's chosen masks out of one run's outputs, into `out`: views of sam's full-size
+// output (kept alive by PromptMasks::storage, no copy), sam2's low-resolution logits resized to
+// the image. Throws core::Error naming the decoder when the shapes are not the contract's.
+void take_masks(const OnnxSession::Output& masks, const OnnxSession::Output& iou,
+                const DecoderBatch& batch, bool multimask, bool sam2, cv::Size image,
+                const std::string& decoder, std::vector<PromptMasks>& out) {
+  const auto b = static_cast<std::int64_t>(batch.prompts.size());
+  const int out_h = sam2 ? kLowRes : image.height, out_w = sam2 ? kLowRes : image.width;
+  if (masks.shape.size() != 4 || masks.shape[0] != b || masks.shape[1] < 1 ||
+      masks.shape[2] != out_h || masks.shape[3] != out_w || iou.shape.size() != 2 ||
+      iou.shape[0] != b || iou.shape[1] != masks.shape[1])
+    throw core::Error(fmt::format("the decoder returned masks of shape [{}] and "
+                                  "iou_predictions of shape [{}] for {} prompts on a {}x{} image",
+                                  fmt::join(masks.shape, ","), fmt::join(iou.shape, ","), b,
+                                  image.width, image.height),
+                      {.file = decoder, .line = 0, .field = ""});
+  const int m = static_cast<int>(masks.shape[1]);
+  const std::size_t plane = static_cast<std::size_t>(out_h) * out_w;
+  for (std::int64_t k = 0; k < b; ++k) {
+    PromptMasks& pm = out[batch.prompts[static_cast<std::size_t>(k)]];
+    const float* scores = iou.data + k * m;
+    for (int j : chosen_masks(m, multimask, scores)) {
+      const float* data = masks.data + (static_cast<std::size_t>(k) * m + j) * plane;
+      cv::Mat logits(out_h, out_w, CV_32FC1, const_cast<float*>(data));
+      if (sam2) {
+        cv::Mat full;
+        cv::resize(logits, full, image, 0, 0, cv::INTER_LINEAR);
+        logits = full;
+      } else {
+        pm.storage = masks.storage;
+      }
+      pm.logits.push_back(logits);
+      pm.iou_predictions.push_back(scores[j]);
+    }
+  }
+}
+
+}  // namespace
+
 std::vector<PromptMasks> SamModel::decode(const Embedding& embedding,
                                           const std::vector<Prompt>& prompts,
                                           bool multimask) const {
@@ -214,106 +318,30 @@ std::vector<PromptMasks> SamModel::decode(const Embedding& embedding,
   // image sits top-left, padded), sam2 squeezes the image to 1024 x 1024.
   const double sx = sam2 ? double(kInputSide) / w : double(e->resized.width) / w;
   const double sy = sam2 ? double(kInputSide) / h : double(e->resized.height) / h;
-  auto points_of = [&](const Prompt& p) {
-    std::vector<std::array<float, 3>> pts;  // x, y, label
-    for (std::size_t i = 0; i < p.points.size(); ++i)
-      pts.push_back({static_cast<float>(p.points[i].x() * sx),
-                     static_cast<float>(p.points[i].y() * sy),
-                     static_cast<float>(i < p.labels.size() ? p.labels[i] : 1)});
-    if (p.box) {
-      pts.push_back({static_cast<float>(p.box->x * sx), static_cast<float>(p.box->y * sy), 2.0f});
-      pts.push_back({static_cast<float>((p.box->x + p.box->width) * sx),
-                     static_cast<float>((p.box->y + p.box->height) * sy), 3.0f});
-    } else if (!sam2) {
-      pts.push_back({0.0f, 0.0f, -1.0f});  // the official decoder's "no box" padding point
-    }
-    return pts;
-  };
   const std::size_t max_batch = max_prompts_per_decode(e->image_size);
+  const std::array<float, 2> orig{static_cast<float>(h), static_cast<float>(w)};
 
   std::vector<PromptMasks> out(prompts.size());
   std::size_t next = 0;
   while (next < prompts.size()) {
-    // A batch: consecutive prompts with as many points as the first (one tensor shape).
-    const auto first = points_of(prompts[next]);
-    std::vector<std::size_t> batch{next};
-    std::vector<float> coords, labels;
-    auto add = [&](const std::vector<std::array<float, 3>>& pts) {
-      for (const auto& p : pts) {
-        coords.push_back(p[0]);
-        coords.push_back(p[1]);
-        labels.push_back(p[2]);
-      }
-    };
-    add(first);
-    for (std::size_t i = next + 1; batched_ && i < prompts.size() && batch.size() < max_batch;
-         ++i) {
-      const auto pts = points_of(prompts[i]);
+    DecoderBatch batch;
+    const auto first = decoder_points(prompts[next], sx, sy, sam2);
+    batch.points = static_cast<std::int64_t>(first.size());
+    batch.add(next, first);
+    for (std::size_t i = next + 1;
+         batched_ && i < prompts.size() && batch.prompts.size() < max_batch; ++i) {
+      const auto pts = decoder_points(prompts[i], sx, sy, sam2);
       if (pts.size() != first.size()) break;
-      add(pts);
-      batch.push_back(i);
+      batch.add(i, pts);
     }
-    next = batch.back() + 1;
+    next = batch.prompts.back() + 1;
     if (first.empty()) continue;  // sam2 with neither points nor box: nothing to decode
-    const auto b = static_cast<std::int64_t>(batch.size());
-    const auto n = static_cast<std::int64_t>(first.size());
-    // No mask prompt: has_mask_input 0 as one element, which the exported graphs broadcast over
-    // the batch (a [B] tensor would broadcast against the embedding's last axis instead). SAM 2's
-    // export sizes its dense embedding by mask_input's batch, SAM's by the image's.
-    const std::int64_t mask_batch = sam2 ? b : 1;
-    const float* mask_input = zeros(static_cast<std::size_t>(mask_batch) * kLowRes * kLowRes);
-    const float* has_mask = zeros(1);
-    const std::array<float, 2> orig{static_cast<float>(h), static_cast<float>(w)};
-    std::vector<OnnxSession::Input> inputs;
-    if (sam2) {
-      inputs = {{"image_embed", TensorType::kFloat, {1, 256, 64, 64}, e->embed.data},
-                {"high_res_feats_0", TensorType::kFloat, {1, 32, 256, 256}, e->feats0.data},
-                {"high_res_feats_1", TensorType::kFloat, {1, 64, 128, 128}, e->feats1.data}};
-    } else {
-      inputs = {{"image_embeddings", TensorType::kFloat, {1, 256, 64, 64}, e->embed.data},
-                {"orig_im_size", TensorType::kFloat, {2}, orig.data()}};
-    }
-    inputs.push_back({"point_coords", TensorType::kFloat, {b, n, 2}, coords.data()});
-    inputs.push_back({"point_labels", TensorType::kFloat, {b, n}, labels.data()});
-    inputs.push_back(
-        {"mask_input", TensorType::kFloat, {mask_batch, 1, kLowRes, kLowRes}, mask_input});
-    inputs.push_back({"has_mask_input", TensorType::kFloat, {1}, has_mask});
     const auto start = Clock::now();
-    auto result = decoder_->run(inputs, {"masks", "iou_predictions"});
+    const auto result =
+        decoder_->run(decoder_inputs(*e, batch, sam2, orig), {"masks", "iou_predictions"});
     decoder_us_ += elapsed_us(start);
     ++decoder_runs_;
-    const auto& masks = result[0];
-    const auto& iou = result[1];
-    const int out_h = sam2 ? kLowRes : h, out_w = sam2 ? kLowRes : w;
-    if (masks.shape.size() != 4 || masks.shape[0] != b || masks.shape[1] < 1 ||
-        masks.shape[2] != out_h || masks.shape[3] != out_w || iou.shape.size() != 2 ||
-        iou.shape[0] != b || iou.shape[1] != masks.shape[1])
-      throw core::Error(
-          fmt::format("the decoder returned masks of shape [{}] and "
-                      "iou_predictions of shape [{}] for {} prompts on a {}x{} image",
-                      fmt::join(masks.shape, ","), fmt::join(iou.shape, ","), b, w, h),
-          {.file = config_.decoder, .line = 0, .field = ""});
-    const int m = static_cast<int>(masks.shape[1]);
-    const std::size_t plane = static_cast<std::size_t>(out_h) * out_w;
-    for (std::int64_t k = 0; k < b; ++k) {
-      PromptMasks& pm = out[batch[static_cast<std::size_t>(k)]];
-      const float* scores = iou.data + k * m;
-      for (int j : chosen_masks(m, multimask, scores)) {
-        const float* data = masks.data + (static_cast<std::size_t>(k) * m + j) * plane;
-        // A view of the decoder's output, kept alive by pm.storage (no copy: sam's masks are at
-        // the image's full size).
-        cv::Mat logits(out_h, out_w, CV_32FC1, const_cast<float*>(data));
-        if (sam2) {
-          cv::Mat full;
-          cv::resize(logits, full, e->image_size, 0, 0, cv::INTER_LINEAR);
-          logits = full;
-        } else {
-          pm.storage = masks.storage;
-        }
-        pm.logits.push_back(logits);
-        pm.iou_predictions.push_back(scores[j]);
-      }
-    }
+    take_masks(result[0], result[1], batch, multimask, sam2, e->image_size, config_.decoder, out);
   }
   return out;
 }
